@@ -1,0 +1,27 @@
+# tdv_core: the C11 dynamics core.  Sources are every src/*.c, one module each.
+file(GLOB TDV_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
+add_library(tdv_core STATIC ${TDV_CORE_SOURCES})
+target_include_directories(tdv_core PUBLIC include PRIVATE src)
+target_compile_options(tdv_core PRIVATE ${TDV_WARNINGS})
+target_compile_definitions(tdv_core PRIVATE TDV_GIT_REVISION="${TDV_GIT_REVISION}")
+if(TDV_MESH_CHECK)
+  target_compile_definitions(tdv_core PUBLIC TDV_MESH_CHECK=1)
+endif()
+target_link_libraries(tdv_core PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::CAIRO m)
+
+# The geometric traits filled from the bridge; the only core code that sees tdvcg.h.
+add_library(tdv_geom_cgal STATIC app/geom_cgal.c)
+target_compile_options(tdv_geom_cgal PRIVATE ${TDV_WARNINGS})
+target_link_libraries(tdv_geom_cgal PUBLIC tdv_core PRIVATE tdvcg)
+
+# The command-line program; app/tdv.c is the only caller of exit().
+file(GLOB TDV_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/cmd_*.c)
+add_executable(tdv app/tdv.c ${TDV_APP_SOURCES})
+target_include_directories(tdv PRIVATE app)
+target_compile_options(tdv PRIVATE ${TDV_WARNINGS})
+target_link_libraries(tdv PRIVATE tdv_geom_cgal tdv_core)
+set_target_properties(tdv PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(TDV_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,64 @@
+/*
+ * tdv_geom.h -- the geometric traits: a table of function pointers through
+ * which the core makes every geometric decision and construction.
+ *
+ * CGAL's traits idea as GSL's vtable.  app/geom_cgal.c fills the table from
+ * the bridge (cgal_bridge/), with exact or plain-double predicates and exact
+ * or double circumcentres; nothing else in the core sees the bridge.  The
+ * plain-double predicates are NOT robust: they exist to measure what
+ * exactness buys (design §2).
+ */
+#ifndef TDV_GEOM_H
+#define TDV_GEOM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "tdv_status.h"
+
+typedef enum tdv_predicates {
+  TDV_PREDICATES_EXACT = 0, /* exact signs (default) */
+  TDV_PREDICATES_NAIVE = 1  /* plain double determinants */
+} tdv_predicates;
+
+typedef enum tdv_constructions {
+  TDV_CONSTRUCTIONS_DOUBLE = 0, /* closed formula in double (default) */
+  TDV_CONSTRUCTIONS_EXACT = 1   /* exact, rounded once */
+} tdv_constructions;
+
+typedef struct tdv_geom {
+  tdv_predicates predicates;
+  tdv_constructions constructions;
+
+  /** +1 counter-clockwise, 0 collinear, -1 clockwise.  Finite input. */
+  int (*orient2d)(const double a[2], const double b[2], const double c[2]);
+
+  /** +1 d inside circle(a, b, c) (a, b, c counter-clockwise), 0 on, -1 out. */
+  int (*incircle)(const double a[2], const double b[2], const double c[2],
+                  const double d[2]);
+
+  /** Circumcentre of (a, b, c) into out[2].  TDV_EDEGEN when collinear or not
+   *  representable; TDV_EINVAL on non-finite input; out untouched then. */
+  tdv_status (*circumcenter)(const double a[2], const double b[2],
+                             const double c[2], double out[2], tdv_err *err);
+
+  /** Delaunay triangulation of n points xy[2n] into tri[3*cap], canonical
+   *  order (smallest id first, CCW, sorted); *n_tri = count, or the count
+   *  needed on TDV_ERANGE.  TDV_EDEGEN for duplicates / collinear sets. */
+  tdv_status (*delaunay)(size_t n, const double *xy, int32_t *tri, size_t cap,
+                         size_t *n_tri, tdv_err *err);
+
+  /** x[n] = argmin |A x - b|^2 + damping |x|^2 for the m x n sparse A given
+   *  as nnz triplets.  TDV_ENOCONV when the factorisation fails. */
+  tdv_status (*lsq_solve)(int32_t m, int32_t n, size_t nnz,
+                          const int32_t *rows, const int32_t *cols,
+                          const double *vals, const double *b, double damping,
+                          double *x, tdv_err *err);
+} tdv_geom;
+
+/** Fill *g with the bridge's functions for the given modes.  Defined in
+ *  app/geom_cgal.c (library tdv_geom_cgal), the only core file that sees the
+ *  bridge header. */
+void tdv_geom_cgal(tdv_geom *g, tdv_predicates p, tdv_constructions c);
+
+#endif /* TDV_GEOM_H */

@@ -1,0 +1,83 @@
+/*
+ * tdv_ini.h -- strict, schema-driven INI loading (inih underneath).
+ *
+ * A schema lists the sections and keys a file may hold, each key's type,
+ * range and place in a caller-owned plain struct.  Loading fills the struct
+ * over its defaults (set by the caller first) and rejects, with
+ * "<file>:<line>: ..." naming the key: unknown sections or keys, repeated
+ * keys, text that is not a number of the key's type, non-finite numbers
+ * (unless the key allows inf), values out of range, choices not listed.
+ * A missing required key is reported with the file name.  Nothing is
+ * clamped.  A section is "present" when its header or any of its keys
+ * appears; its presence flag (an int in the struct) is then set to 1: a
+ * component whose section is absent is not modelled (DESIGN §5).
+ * Used by the scene of tdv run, the mean-field scene and kite files.
+ */
+#ifndef TDV_INI_H
+#define TDV_INI_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "tdv_status.h"
+
+typedef enum tdv_ini_type {
+  TDV_INI_DOUBLE = 0, /* double */
+  TDV_INI_INT = 1,    /* int (decimal, no fraction) */
+  TDV_INI_CHOICE = 2, /* int: index into choices[] */
+  TDV_INI_POINT = 3   /* double[2]: two numbers separated by blanks */
+} tdv_ini_type;
+
+#define TDV_INI_REQUIRED 1u  /* the key must be given */
+#define TDV_INI_ALLOW_INF 2u /* "inf" (and +inf) is a legal value */
+
+typedef struct tdv_ini_key {
+  const char *section;
+  const char *name;
+  tdv_ini_type type;
+  size_t offset;              /* offsetof(struct, field) */
+  double min, max;            /* inclusive range of numbers (each component) */
+  const char *const *choices; /* TDV_INI_CHOICE: NULL-terminated names */
+  unsigned flags;             /* TDV_INI_REQUIRED | TDV_INI_ALLOW_INF */
+  const char *doc;            /* meaning and unit, one line */
+} tdv_ini_key;
+
+#define TDV_INI_ALWAYS ((size_t)-1) /* section without a presence flag */
+
+typedef struct tdv_ini_section {
+  const char *name;
+  size_t present_offset; /* offsetof an int flag, or TDV_INI_ALWAYS */
+  const char *doc;
+} tdv_ini_section;
+
+typedef struct tdv_ini_schema {
+  const tdv_ini_section *sections;
+  size_t nsections;
+  const tdv_ini_key *keys;
+  size_t nkeys;
+} tdv_ini_schema;
+
+/** Load the INI text from path into target (defaults already set).
+ *  TDV_EIO when the file cannot be read, TDV_EPARSE for every content
+ *  error (message "<path>:<line>: [section] key: what is wrong").  On
+ *  failure target may be partly written. */
+tdv_status tdv_ini_load_file(const char *path, const tdv_ini_schema *schema,
+                             void *target, tdv_err *err);
+
+/** Same, from a NUL-terminated string; name labels messages. */
+tdv_status tdv_ini_load_string(const char *text, const char *name,
+                               const tdv_ini_schema *schema, void *target,
+                               tdv_err *err);
+
+/** Apply one command-line override "section.key=value" with the same
+ *  checks (messages name "--set").  Marks the section present. */
+tdv_status tdv_ini_set(const char *assignment, const tdv_ini_schema *schema,
+                       void *target, tdv_err *err);
+
+/** Write the resolved values as an INI text that loads back to the same
+ *  struct: present sections only, every key of each (defaults included),
+ *  doubles as %.17g, each key followed by "; doc".  TDV_EIO on write error. */
+tdv_status tdv_ini_write(FILE *out, const tdv_ini_schema *schema,
+                         const void *target, tdv_err *err);
+
+#endif /* TDV_INI_H */

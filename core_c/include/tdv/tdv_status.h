@@ -1,0 +1,39 @@
+/*
+ * tdv_status.h -- status codes and error detail of the tdv core.
+ *
+ * Every fallible core function returns a tdv_status and takes a tdv_err *
+ * last (may be NULL).  Codes are never renumbered.  Messages start with the
+ * module name ("scene cases/a.ini:12: unknown key 'tau_T'").
+ */
+#ifndef TDV_STATUS_H
+#define TDV_STATUS_H
+
+typedef enum tdv_status {
+  TDV_OK = 0,
+  TDV_EINVAL = 1,    /* bad argument or precondition violated */
+  TDV_ENOMEM = 2,    /* allocation failed */
+  TDV_ERANGE = 3,    /* non-finite value, or buffer too small */
+  TDV_EDEGEN = 4,    /* degenerate geometry (collinear, inverted, non-convex) */
+  TDV_ENOCONV = 5,   /* an iteration did not converge */
+  TDV_ETOPO = 6,     /* a broken mesh invariant, or a refused topology change */
+  TDV_EPARSE = 7,    /* bad input text (scene, kite, mesh file) */
+  TDV_EIO = 8,       /* file could not be read or written */
+  TDV_EBRIDGE = 9,   /* the geometry bridge failed (message kept) */
+  TDV_EGSL = 10,     /* a GSL routine failed */
+  TDV_EINTERNAL = 11 /* a bug: an invariant tdv itself should keep */
+} tdv_status;
+
+#define TDV_STATUS_COUNT 12
+
+/** Error detail: the code, where it was raised, and a message. */
+typedef struct tdv_err {
+  tdv_status code;
+  const char *file; /* source file that raised it (static string) */
+  int line;         /* source line that raised it */
+  char msg[256];
+} tdv_err;
+
+/** Name of a status code ("TDV_EPARSE", ...); never NULL. */
+const char *tdv_strerror(tdv_status s);
+
+#endif /* TDV_STATUS_H */

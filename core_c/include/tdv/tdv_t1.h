@@ -1,0 +1,89 @@
+/*
+ * tdv_t1.h -- T1 transitions: the flip decision for one kite, the tension
+ * handover onto the new edge, and (tdv_t1_stage) the T1 stage of a step.
+ * PAPER: eq:Delaunay, app:passive_tension.
+ *
+ * Criterion.  threshold = 0 (default): the kite of edge e flips iff the
+ * exact in-circle sign of its far apex against the circle through the near
+ * triangle is strictly positive (alpha + alpha' > pi strictly), so an exactly
+ * co-circular (four-fold) kite never flips.  threshold > 0 (the reference
+ * code's 0.06): flips iff the signed interface length l <= threshold.
+ *
+ * Handover (reference_code.md §4.3).  With Ta = T - Tp per half-edge:
+ *   Ta(new) = 2 <Ta of the four outer kite half-edges inside the kite>
+ *             - Ta(old, mean of its two half-edges),
+ *   T(new)  = geometric length |t_c - t_d| of the new diagonal,
+ *   Tp(new) = T(new) - Ta(new), the same on both half-edges.
+ * For a point-symmetric kite of two (T1, T2, T3) triangles at the threshold
+ * this is the paper's Ta = T2 + T3 - T1, Tp = 2 T1 - T2 - T3.
+ */
+#ifndef TDV_T1_H
+#define TDV_T1_H
+
+#include <stdint.h>
+
+#include "tdv_fields.h"
+#include "tdv_mesh.h"
+
+typedef struct tdv_handover {
+  double T_total;   /* total tension of the new edge */
+  double T_active;  /* active part */
+  double T_passive; /* passive part = total - active */
+} tdv_handover;
+
+/** Exact (geo) in-circle sign of apex d of edge e's kite against the circle
+ *  through the counter-clockwise face (a, b, c) of half-edge 2e: +1 d inside
+ *  (Delaunay violated), 0 co-circular, -1 outside.  Precondition: e
+ *  interior (checked: TDV_EINVAL). */
+tdv_status tdv_t1_incircle(const tdv_mesh *m, tdv_idx e, const tdv_geom *geo,
+                           int *sign, tdv_err *err);
+
+/** Does the kite of interior edge e flip under the criterion?  threshold as
+ *  above (>= 0, finite).  *flips = 1 or 0.  Boundary edge: TDV_EINVAL. */
+tdv_status tdv_t1_decide(const tdv_mesh *m, tdv_idx e, const tdv_geom *geo,
+                         double threshold, int *flips, tdv_err *err);
+
+/** Handover tensions the new edge would get if e were flipped now (the mesh
+ *  is not changed).  TDV_EINVAL for a boundary edge. */
+tdv_status tdv_t1_handover(const tdv_mesh *m, const tdv_fields *f, tdv_idx e,
+                           tdv_handover *out, tdv_err *err);
+
+/** Flip e (tdv_mesh_flip) and write the handover tensions onto both of its
+ *  half-edges.  On failure mesh and fields are unchanged. */
+tdv_status tdv_t1_apply(tdv_mesh *m, tdv_fields *f, tdv_idx e,
+                        const tdv_geom *geo, tdv_err *err);
+
+/** Options of the T1 stage. */
+typedef struct tdv_t1_opts {
+  double threshold;  /* 0: exact in-circle criterion; > 0: l <= threshold */
+  int refractory;    /* steps after a flip before the same edge may flip again */
+  tdv_idx max_flips; /* cap on flips in one stage; reaching it is TDV_ENOCONV */
+} tdv_t1_opts;
+
+/** Defaults: threshold 0, refractory 0, max_flips 10 * ne at run time when
+ *  left 0. */
+tdv_t1_opts tdv_t1_opts_default(void);
+
+/** What one stage did. */
+typedef struct tdv_t1_report {
+  tdv_idx flips;   /* flips performed */
+  tdv_idx refused; /* candidates the mesh refused (non-convex, apices joined) */
+} tdv_t1_report;
+
+/** The T1 stage of one step.  Repeatedly: among interior edges that flip by
+ *  the criterion and are not refractory (step - last_flip[e] <= refractory),
+ *  flip the one with the most negative signed interface length (ties: lower
+ *  edge id) with handover (when f is non-NULL; f = NULL flips topology only,
+ *  a Lawson pass), update the lengths of the five edges the flip changed,
+ *  and repeat until none is left.  A refused candidate is skipped for the
+ *  rest of this stage.  last_flip[ne] holds the step of each edge's last
+ *  flip (INT64_MIN: never) and is updated; it may be NULL when refractory is
+ *  0.  flipped[cap] (may be NULL) receives the flipped edge ids in order.
+ *  More than max_flips flips: TDV_ENOCONV naming the last edges flipped (a
+ *  flip cycle), with the mesh valid but the stage unfinished. */
+tdv_status tdv_t1_stage(tdv_mesh *m, tdv_fields *f, const tdv_geom *geo,
+                        const tdv_t1_opts *opt, int64_t step,
+                        int64_t *last_flip /* [ne] */, tdv_idx *flipped,
+                        tdv_idx flipped_cap, tdv_t1_report *rep, tdv_err *err);
+
+#endif /* TDV_T1_H */

@@ -1,0 +1,27 @@
+/*
+ * internal.h -- helpers shared by the core's modules (tdvi_ prefix), the
+ * TDV_FAIL macro and the named tolerances.  Not installed, not public.
+ */
+#ifndef TDV_INTERNAL_H
+#define TDV_INTERNAL_H
+
+#include <stddef.h>
+
+#include "tdv/tdv_status.h"
+
+/** Fill err (may be NULL) and return code: the module's message, printf-style.
+ *  GSL's GSL_ERROR without a global handler. */
+#define TDV_FAIL(err, code, ...) \
+  tdvi_fail((err), (code), __FILE__, __LINE__, __VA_ARGS__)
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 5, 6)))
+#endif
+tdv_status tdvi_fail(tdv_err *err, tdv_status code, const char *file, int line,
+                     const char *fmt, ...);
+
+/** Allocate n elements of size bytes each, zeroed; NULL on overflow or
+ *  failure (with err filled, naming what). */
+void *tdvi_calloc(size_t n, size_t size, const char *what, tdv_err *err);
+
+#endif /* TDV_INTERNAL_H */

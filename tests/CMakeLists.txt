@@ -1,0 +1,45 @@
+# Catch2 v2 tests under ctest: one executable per folder (DESIGN §7, STYLE §8).
+find_package(Catch2 REQUIRED)
+include(Catch)
+
+# support/: the Catch2 main and helpers shared by the test folders.
+file(GLOB TDV_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.c
+     ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(tdv_test_support STATIC ${TDV_TEST_SUPPORT})
+target_include_directories(tdv_test_support PUBLIC support)
+target_compile_options(tdv_test_support PRIVATE ${TDV_WARNINGS})
+target_link_libraries(tdv_test_support PUBLIC tdv_geom_cgal tdv_core tdvcg Catch2::Catch2 gmpxx gmp)
+target_compile_definitions(tdv_test_support PUBLIC
+  TDV_SOURCE_DIR="${CMAKE_SOURCE_DIR}" TDV_BINARY="$<TARGET_FILE:tdv>")
+
+foreach(folder unit bridge oracle analytic regress)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(sources)
+    add_executable(tdv_test_${folder} ${sources})
+    target_compile_options(tdv_test_${folder} PRIVATE ${TDV_WARNINGS})
+    target_link_libraries(tdv_test_${folder} PRIVATE tdv_test_support)
+    add_dependencies(tdv_test_${folder} tdv)
+    catch_discover_tests(tdv_test_${folder} TEST_PREFIX "${folder}: "
+                         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} PROPERTIES TIMEOUT 600)
+  endif()
+endforeach()
+
+# Compile-only checks: the bridge header as C11 and as C++17, and every
+# public core header on its own.
+file(GLOB TDV_PUBLIC_HEADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core_c/include/tdv/*.h)
+set(header_checks "")
+foreach(h ${TDV_PUBLIC_HEADERS})
+  get_filename_component(name ${h} NAME_WE)
+  set(src ${CMAKE_CURRENT_BINARY_DIR}/header_check/${name}.c)
+  file(WRITE ${src} "#include \"tdv/${name}.h\"\nint ${name}_compiles_alone;\n")
+  list(APPEND header_checks ${src})
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/header_check/tdvcg_c.c "#include \"tdvcg/tdvcg.h\"\nint tdvcg_c_compiles;\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/header_check/tdvcg_cxx.cpp "#include \"tdvcg/tdvcg.h\"\nint tdvcg_cxx_compiles;\n")
+add_library(tdv_header_checks OBJECT ${header_checks}
+            ${CMAKE_CURRENT_BINARY_DIR}/header_check/tdvcg_c.c
+            ${CMAKE_CURRENT_BINARY_DIR}/header_check/tdvcg_cxx.cpp)
+target_include_directories(tdv_header_checks PRIVATE ${CMAKE_SOURCE_DIR}/core_c/include
+                           ${CMAKE_SOURCE_DIR}/cgal_bridge/include)
+target_compile_options(tdv_header_checks PRIVATE ${TDV_WARNINGS})
+target_link_libraries(tdv_header_checks PRIVATE PkgConfig::GSL)
