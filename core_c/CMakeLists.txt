@@ -14,8 +14,16 @@ add_library(tdv_geom_cgal STATIC app/geom_cgal.c)
 target_compile_options(tdv_geom_cgal PRIVATE ${TDV_WARNINGS})
 target_link_libraries(tdv_geom_cgal PUBLIC tdv_core PRIVATE tdvcg)
 
-# The command-line program; app/tdv.c is the only caller of exit().
-file(GLOB TDV_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/cmd_*.c)
+# Exact GMP-rational predicate signs, independent of CGAL: tests and `tdv bench`.
+add_library(tdv_oracle STATIC app/oracle_gmp.c)
+target_include_directories(tdv_oracle PUBLIC app)
+target_compile_options(tdv_oracle PRIVATE ${TDV_WARNINGS})
+target_link_libraries(tdv_oracle PUBLIC gmp)
+
+# The command-line program: app/tdv.c dispatches to app/cmd_<name>.c; the
+# benchmarks of `tdv bench` are app/bench_*.c.  tdv.c is the only caller of exit().
+file(GLOB TDV_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/cmd_*.c
+     ${CMAKE_CURRENT_SOURCE_DIR}/app/bench_*.c)
 add_executable(tdv app/tdv.c ${TDV_APP_SOURCES})
 target_include_directories(tdv PRIVATE app)
 target_compile_options(tdv PRIVATE ${TDV_WARNINGS})

@@ -9,6 +9,8 @@
 #ifndef TDV_APP_H
 #define TDV_APP_H
 
+#include <stddef.h>
+
 #include "tdv/tdv_geom.h"
 #include "tdv/tdv_status.h"
 
@@ -33,5 +35,28 @@ void tdv_app_report(const char *cmd, tdv_status s, const tdv_err *err);
 
 /** Print a usage error "tdv CMD: what\nusage: ..." and return 2. */
 int tdv_app_usage(const char *cmd, const char *what);
+
+#define TDV_APP_MAX_SETS 64
+
+/** The arguments of the scene commands: SCENE [--out DIR] [--set S.K=V]...
+ *  [--from-run RUNDIR] (the last only where from_run_allowed). */
+typedef struct tdv_app_args {
+  const char *scene;
+  const char *out; /* NULL: runs/<scene basename without .ini> */
+  const char *sets[TDV_APP_MAX_SETS];
+  int nsets;
+  const char *from_run;
+} tdv_app_args;
+
+/** Parse argv (argv[0] = the subcommand) into *a.  Returns 0, or the exit
+ *  code 2 after printing a usage error. */
+int tdv_app_parse_args(int argc, char **argv, int from_run_allowed, tdv_app_args *a);
+
+/** The default output folder for a scene path: "runs/<basename>" with a
+ *  trailing ".ini" removed, into buf[cap]. */
+void tdv_app_default_out(const char *scene, char *buf, size_t cap);
+
+/** Create folder path (and its parents); TDV_EIO with the path on failure. */
+tdv_status tdv_app_mkdir(const char *path, tdv_err *err);
 
 #endif /* TDV_APP_H */

@@ -1,0 +1,76 @@
+/*
+ * cmd_args.c -- argument parsing and output folders shared by the scene
+ * commands (run, meanfield, check).
+ */
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "app.h"
+
+int tdv_app_parse_args(int argc, char **argv, int from_run_allowed, tdv_app_args *a) {
+  const char *cmd = argv[0];
+  int i;
+  memset(a, 0, sizeof *a);
+  for (i = 1; i < argc; i++) {
+    const char *arg = argv[i];
+    if (!strcmp(arg, "--out") || !strcmp(arg, "--set") || !strcmp(arg, "--from-run")) {
+      if (i + 1 >= argc) {
+        char what[64];
+        snprintf(what, sizeof what, "%s needs a value", arg);
+        return tdv_app_usage(cmd, what);
+      }
+      if (!strcmp(arg, "--out")) {
+        a->out = argv[++i];
+      } else if (!strcmp(arg, "--set")) {
+        if (a->nsets == TDV_APP_MAX_SETS) return tdv_app_usage(cmd, "too many --set options");
+        a->sets[a->nsets++] = argv[++i];
+      } else {
+        if (!from_run_allowed) return tdv_app_usage(cmd, "--from-run is not an option here");
+        a->from_run = argv[++i];
+      }
+    } else if (arg[0] == '-' && arg[1] == '-') {
+      char what[128];
+      snprintf(what, sizeof what, "unknown option '%s'", arg);
+      return tdv_app_usage(cmd, what);
+    } else if (!a->scene) {
+      a->scene = arg;
+    } else {
+      char what[128];
+      snprintf(what, sizeof what, "unexpected argument '%s'", arg);
+      return tdv_app_usage(cmd, what);
+    }
+  }
+  if (!a->scene) return tdv_app_usage(cmd, "missing SCENE");
+  return 0;
+}
+
+void tdv_app_default_out(const char *scene, char *buf, size_t cap) {
+  const char *base = strrchr(scene, '/');
+  size_t len;
+  base = base ? base + 1 : scene;
+  len = strlen(base);
+  if (len > 4 && !strcmp(base + len - 4, ".ini")) len -= 4;
+  snprintf(buf, cap, "runs/%.*s", (int)len, base);
+}
+
+tdv_status tdv_app_mkdir(const char *path, tdv_err *err) {
+  char tmp[1024];
+  size_t i, len = strlen(path);
+  if (len == 0 || len >= sizeof tmp) {
+    if (err) snprintf(err->msg, sizeof err->msg, "output folder name '%s' is empty or too long", path);
+    return TDV_EIO;
+  }
+  memcpy(tmp, path, len + 1);
+  for (i = 1; i <= len; i++) {
+    if (tmp[i] != '/' && tmp[i] != '\0') continue;
+    tmp[i] = '\0';
+    if (mkdir(tmp, 0777) != 0 && errno != EEXIST) {
+      if (err) snprintf(err->msg, sizeof err->msg, "cannot create folder '%s': %s", tmp, strerror(errno));
+      return TDV_EIO;
+    }
+    tmp[i] = path[i];
+  }
+  return TDV_OK;
+}

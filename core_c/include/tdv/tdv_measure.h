@@ -1,0 +1,60 @@
+/*
+ * tdv_measure.h -- what a run measures at an output step: the order
+ * parameters of the tension triangles and the shape of the cell patch.
+ * PAPER: eq:LTC_definition, sec:coarse_graining; reference_code.md §7.
+ *
+ *  q, N, Q      mean anisotropy, unweighted nematic order |<e^{2i phi}>| and
+ *               weighted |<q e^{2i phi}>| over ALL faces, boundary ring
+ *               included, as the reference measures them;
+ *  elongation   sqrt(a_t / a_0), a = dx / dy with dx, dy the 80th-minus-20th
+ *               percentile spreads (linear interpolation between order
+ *               statistics) of the vertex-mean centroids of the cells
+ *               (interior vertices), a_0 of the reference frame (t = 0);
+ *  aspect_ratio sqrt(m1 / m2), m1 >= m2 the eigenvalues of
+ *               M0^{-1/2} M M0^{-1/2}, M the second-moment tensor of the same
+ *               centroids about their mean and M0 that of the reference
+ *               frame: the aspect-ratio change of the linear map that best
+ *               carries the reference patch onto the current one (1 at t = 0,
+ *               comparable with the eigenvalue ratio of the mean-field U);
+ *  bowties      interior edges with negative signed interface length,
+ *               decided exactly: strictly positive in-circle sign (geo).
+ * Does not decide anything; does not print.
+ */
+#ifndef TDV_MEASURE_H
+#define TDV_MEASURE_H
+
+#include "tdv_ltc.h"
+#include "tdv_mesh.h"
+
+typedef struct tdv_measure {
+  tdv_idx cells;        /* interior vertices */
+  double q, N, Q;       /* triangle order parameters */
+  double theta;         /* axis of the mean nematic, [0, pi) */
+  double elongation;    /* sqrt(a_t / a_0) */
+  double aspect_ratio;  /* see above */
+  tdv_idx bowties;      /* interior edges with l < 0 */
+} tdv_measure;
+
+typedef struct tdv_measure_ws tdv_measure_ws;
+
+/** Workspace for meshes of nv vertices, ne edges, nf faces (sizes never
+ *  change: flips keep them).  NULL on failure. */
+tdv_measure_ws *tdv_measure_ws_alloc(tdv_idx nv, tdv_idx ne, tdv_idx nf, tdv_err *err);
+
+/** Free; NULL is a no-op. */
+void tdv_measure_ws_free(tdv_measure_ws *ws);
+
+/** Measure m with cell vertices cc[2nf] (tdv_voronoi_vertices).  The first
+ *  call, or any call with set_reference = 1, makes this frame the reference
+ *  of elongation and aspect_ratio.  Errors: TDV_EDEGEN (a degenerate face,
+ *  named), TDV_EDEGEN when fewer than 2 cells or the patch has zero spread,
+ *  TDV_ERANGE for a non-finite value.  O(nf + nv log nv). */
+tdv_status tdv_measure_take(tdv_measure_ws *ws, const tdv_mesh *m, const tdv_geom *geo,
+                            const double *cc /* [2nf] */, int set_reference,
+                            tdv_measure *out, tdv_err *err);
+
+/** The LTC of every face from the last tdv_measure_take (length nf), e.g.
+ *  for colouring pictures. */
+const tdv_ltc *tdv_measure_ltc(const tdv_measure_ws *ws);
+
+#endif /* TDV_MEASURE_H */

@@ -1,0 +1,109 @@
+/*
+ * tdv_scene.h -- the scene of `tdv run`: every model parameter in one plain
+ * struct, loaded strictly from an INI file (tdv_ini.h).
+ *
+ * Sections and keys are a contract scripts rely on (DESIGN §5, issue "tdv
+ * run").  Defaults are the reference code's values (reference_code.md
+ * §2.6) except the T1 criterion, whose default is the paper's exact
+ * Delaunay criterion (threshold 0).  A component whose section is absent is
+ * not modelled: [source] (the external nematic field).  All other sections
+ * always apply with their defaults.  Units: time in tau, tensions
+ * dimensionless (mean edge length 1 at t = 0), angles in radians.
+ */
+#ifndef TDV_SCENE_H
+#define TDV_SCENE_H
+
+#include <stdio.h>
+
+#include "tdv_geom.h"
+#include "tdv_ini.h"
+#include "tdv_status.h"
+
+typedef enum tdv_initial_kind {
+  TDV_INITIAL_LATTICE = 0,    /* perturbed triangular lattice, then shear */
+  TDV_INITIAL_HARD_DISKS = 1, /* event-chain Monte Carlo hard disks */
+  TDV_INITIAL_FILE = 2        /* a final.mesh of an earlier run */
+} tdv_initial_kind;
+
+typedef enum tdv_tension_law_choice {
+  TDV_SCENE_LAW_POWER_CUTOFF = 0, /* g = T^n - cutoff T^(n+1) - rate Tp (code) */
+  TDV_SCENE_LAW_POWER = 1         /* f = Tbar (T / Tbar)^n (paper) */
+} tdv_tension_law_choice;
+
+#define TDV_SCENE_PATH_MAX 512
+
+/** Marks "noise not given": it then resolves to the kind's reference value
+ *  (lattice 0.1, hard disks 0.075) when the scene is loaded. */
+#define TDV_SCENE_NOISE_DEFAULT (-1.0)
+
+typedef struct tdv_scene {
+  /* [run] */
+  int seed;          /* required; seeds the run's one gsl_rng (mt19937) */
+  double duration;   /* tau */
+  double dt;         /* tau */
+  int output_every;  /* steps between rows of series.csv */
+  /* [initial] */
+  int initial_kind;  /* tdv_initial_kind */
+  int nx, ny;        /* lattice: points per row, rows; hard disks: disks */
+  double noise;      /* Gaussian noise per coordinate, lattice spacings */
+  double shear;      /* s: diag(sqrt(1+s), 1/sqrt(1+s)) on tension vertices */
+  double rho;        /* hard disks: packing fraction */
+  char file[TDV_SCENE_PATH_MAX]; /* kind = file: the final.mesh to load */
+  /* [tension] */
+  int law;           /* tdv_tension_law_choice */
+  double n;          /* feedback exponent */
+  double cutoff;     /* saturation coefficient of power_cutoff */
+  /* [passive] */
+  double passive_rate; /* 1/tau: decay of passive tension, homeostasis rate */
+  /* [t1] */
+  double t1_threshold; /* 0: exact in-circle; > 0: signed length <= value */
+  int t1_refractory;   /* steps before a flipped edge may flip again */
+  /* [flatten] */
+  double relax;        /* 1/tau: intrinsic -> geometric relaxation; inf = reset */
+  double mu_area;      /* area-regularisation modulus */
+  double gtol;         /* stop when max |gradient| <= gtol */
+  int max_iter;        /* Gauss-Newton iterations before TDV_ENOCONV */
+  /* [geometry] */
+  int predicates;      /* tdv_predicates */
+  int constructions;   /* tdv_constructions */
+  /* [source] (optional component) */
+  int has_source;
+  double source_strength; /* |N_S|, 1/tau */
+  double source_angle;    /* axis of N_S, radians */
+  /* [output] */
+  int pictures;        /* write first.png / final.png (1) or not (0) */
+
+  const char *path;    /* the file it was loaded from (labels messages) */
+} tdv_scene;
+
+/** The defaults (seed 0, which a file must override: [run] seed is
+ *  required when loading; noise unresolved until load). */
+tdv_scene tdv_scene_default(void);
+
+/** The schema of the scene file (static storage). */
+const tdv_ini_schema *tdv_scene_schema(void);
+
+/** Load path over the defaults (sc from tdv_scene_default).  TDV_EIO /
+ *  TDV_EPARSE with "<path>:<line>: ...".  sc->path points at path
+ *  afterwards (the caller keeps it alive).  Call tdv_scene_finish after the
+ *  command-line overrides. */
+tdv_status tdv_scene_load(const char *path, tdv_scene *sc, tdv_err *err);
+
+/** Apply one "section.key=value" override (same checks as the file). */
+tdv_status tdv_scene_set(tdv_scene *sc, const char *assignment, tdv_err *err);
+
+/** After load and overrides: resolve kind-dependent defaults (noise), then
+ *  tdv_scene_validate. */
+tdv_status tdv_scene_finish(tdv_scene *sc, tdv_err *err);
+
+/** Combination checks that a single key's range cannot express: dt <=
+ *  duration; kind = file needs [initial] file; TDV_EPARSE naming the keys. */
+tdv_status tdv_scene_validate(const tdv_scene *sc, tdv_err *err);
+
+/** Write the resolved scene (loads back to the same values). */
+tdv_status tdv_scene_write(FILE *out, const tdv_scene *sc, tdv_err *err);
+
+/** Number of steps the run makes: round(duration / dt). */
+long tdv_scene_steps(const tdv_scene *sc);
+
+#endif /* TDV_SCENE_H */

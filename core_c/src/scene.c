@@ -1,0 +1,154 @@
+/*
+ * scene.c -- the schema, defaults and combination checks of the `tdv run`
+ * scene.  Parsing itself is tdv_ini's; this file only says what the keys
+ * are.  Defaults: reference_code.md §2.6, except [t1] threshold = 0 (the
+ * paper's exact Delaunay criterion, eq:Delaunay).
+ */
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "internal.h"
+#include "tdv/tdv_scene.h"
+
+#define OFF(field) offsetof(tdv_scene, field)
+
+static const char *const initial_kinds[] = {"lattice", "hard_disks", "file", NULL};
+static const char *const laws[] = {"power_cutoff", "power", NULL};
+static const char *const predicate_modes[] = {"exact", "naive", NULL};
+static const char *const construction_modes[] = {"double", "exact", NULL};
+
+static const tdv_ini_section sections[] = {
+    {"run", TDV_INI_ALWAYS, "seed, duration and output cadence"},
+    {"initial", TDV_INI_ALWAYS, "initial tension triangulation"},
+    {"tension", TDV_INI_ALWAYS, "local positive feedback, PAPER: eq:tension-dyn"},
+    {"passive", TDV_INI_ALWAYS, "viscous (passive) tension, PAPER: app:passive_tension"},
+    {"t1", TDV_INI_ALWAYS, "T1 criterion, PAPER: eq:Delaunay"},
+    {"flatten", TDV_INI_ALWAYS, "least-squares flattening and relaxation"},
+    {"geometry", TDV_INI_ALWAYS, "predicates and constructions (DESIGN 2)"},
+    {"source", OFF(has_source), "external nematic source, PAPER: eq:tension-dyn-source"},
+    {"output", TDV_INI_ALWAYS, "what a run writes besides series.csv and final.mesh"},
+};
+
+/* Ranges: wide enough for any physical use, narrow enough to refuse typos
+   and values for which the model is undefined (no silent clamping). */
+static const tdv_ini_key keys[] = {
+    {"run", "seed", TDV_INI_INT, OFF(seed), 0, 2147483647, NULL, TDV_INI_REQUIRED,
+     "seed of the run's random numbers (mt19937)"},
+    {"run", "duration", TDV_INI_DOUBLE, OFF(duration), 0, 1e6, NULL, 0, "simulated time, tau"},
+    {"run", "dt", TDV_INI_DOUBLE, OFF(dt), 1e-9, 1, NULL, 0, "time step, tau"},
+    {"run", "output_every", TDV_INI_INT, OFF(output_every), 1, 1e9, NULL, 0,
+     "steps between rows of series.csv"},
+    {"initial", "kind", TDV_INI_CHOICE, OFF(initial_kind), 0, 0, initial_kinds, 0,
+     "lattice | hard_disks | file"},
+    {"initial", "nx", TDV_INI_INT, OFF(nx), 3, 100000, NULL, 0, "points per row (lattice, disks)"},
+    {"initial", "ny", TDV_INI_INT, OFF(ny), 3, 100000, NULL, 0, "rows (lattice, disks)"},
+    {"initial", "noise", TDV_INI_DOUBLE, OFF(noise), 0, 0.3, NULL, 0,
+     "Gaussian noise per coordinate, mean edge lengths"},
+    {"initial", "shear", TDV_INI_DOUBLE, OFF(shear), -0.9, 10, NULL, 0,
+     "s: tension vertices mapped by diag(sqrt(1+s), 1/sqrt(1+s))"},
+    {"initial", "rho", TDV_INI_DOUBLE, OFF(rho), 0.01, 0.9, NULL, 0, "hard disks: packing fraction"},
+    {"tension", "law", TDV_INI_CHOICE, OFF(law), 0, 0, laws, 0, "power_cutoff (code) | power (paper)"},
+    {"tension", "n", TDV_INI_DOUBLE, OFF(n), 1, 20, NULL, 0, "feedback exponent"},
+    {"tension", "cutoff", TDV_INI_DOUBLE, OFF(cutoff), 0, 10, NULL, 0,
+     "saturation coefficient of power_cutoff"},
+    {"passive", "rate", TDV_INI_DOUBLE, OFF(passive_rate), 0, 1e4, NULL, 0,
+     "decay rate of passive tension and boundary homeostasis, 1/tau"},
+    {"t1", "threshold", TDV_INI_DOUBLE, OFF(t1_threshold), 0, 10, NULL, 0,
+     "0: exact in-circle criterion; > 0: flip when signed interface length <= value"},
+    {"t1", "refractory", TDV_INI_INT, OFF(t1_refractory), 0, 1e9, NULL, 0,
+     "steps before a flipped edge may flip again"},
+    {"flatten", "relax", TDV_INI_DOUBLE, OFF(relax), 0, 1e12, NULL, TDV_INI_ALLOW_INF,
+     "intrinsic-to-geometric relaxation rate, 1/tau (inf: exact reset)"},
+    {"flatten", "mu_area", TDV_INI_DOUBLE, OFF(mu_area), 0, 1e3, NULL, 0,
+     "area regularisation modulus"},
+    {"flatten", "gtol", TDV_INI_DOUBLE, OFF(gtol), 1e-15, 1, NULL, 0,
+     "convergence: max |gradient| of the flattening energy"},
+    {"flatten", "max_iter", TDV_INI_INT, OFF(max_iter), 1, 100000, NULL, 0,
+     "Gauss-Newton iterations before the run fails"},
+    {"geometry", "predicates", TDV_INI_CHOICE, OFF(predicates), 0, 0, predicate_modes, 0,
+     "exact | naive (plain doubles, not robust)"},
+    {"geometry", "constructions", TDV_INI_CHOICE, OFF(constructions), 0, 0, construction_modes, 0,
+     "double | exact (rounded once)"},
+    {"source", "strength", TDV_INI_DOUBLE, OFF(source_strength), 0, 100, NULL, 0,
+     "magnitude of the nematic source N_S, 1/tau"},
+    {"source", "angle", TDV_INI_DOUBLE, OFF(source_angle), -7, 7, NULL, 0, "axis of N_S, radians"},
+    {"output", "pictures", TDV_INI_INT, OFF(pictures), 0, 1, NULL, 0,
+     "1: write first.png and final.png"},
+};
+
+static const tdv_ini_schema schema = {sections, sizeof sections / sizeof sections[0], keys,
+                                      sizeof keys / sizeof keys[0]};
+
+const tdv_ini_schema *tdv_scene_schema(void) { return &schema; }
+
+tdv_scene tdv_scene_default(void) {
+  tdv_scene sc;
+  memset(&sc, 0, sizeof sc);
+  sc.seed = 0;
+  sc.duration = 2.5; /* 500 steps of the reference (reference §0) */
+  sc.dt = 0.005;
+  sc.output_every = 10;
+  sc.initial_kind = TDV_INITIAL_LATTICE;
+  sc.nx = 40;
+  sc.ny = 26;
+  sc.noise = TDV_SCENE_NOISE_DEFAULT;
+  sc.shear = 0.2;
+  sc.rho = 0.7;
+  sc.law = TDV_SCENE_LAW_POWER_CUTOFF;
+  sc.n = 4;
+  sc.cutoff = 0.3;
+  sc.passive_rate = 6;
+  sc.t1_threshold = 0;
+  sc.t1_refractory = 0;
+  sc.relax = 400; /* e^-2 per step at dt = 0.005 (reference §2.3) */
+  sc.mu_area = 0.01;
+  sc.gtol = 1e-10;
+  sc.max_iter = 50;
+  sc.predicates = TDV_PREDICATES_EXACT;
+  sc.constructions = TDV_CONSTRUCTIONS_DOUBLE;
+  sc.has_source = 0;
+  sc.source_strength = 0;
+  sc.source_angle = 0;
+  sc.pictures = 1;
+  sc.path = "(defaults)";
+  return sc;
+}
+
+/* The reference perturbs lattices by 0.1 and hard-disk packings by 0.075
+   (reference §6); an unset noise takes the value of the kind. */
+static void resolve_defaults(tdv_scene *sc) {
+  if (sc->noise == TDV_SCENE_NOISE_DEFAULT)
+    sc->noise = sc->initial_kind == TDV_INITIAL_HARD_DISKS ? 0.075 : 0.1;
+}
+
+tdv_status tdv_scene_validate(const tdv_scene *sc, tdv_err *err) {
+  if (sc->dt > sc->duration && sc->duration > 0)
+    return TDV_FAIL(err, TDV_EPARSE, "scene %s: [run] dt = %g exceeds duration = %g", sc->path,
+                    sc->dt, sc->duration);
+  if (sc->initial_kind == TDV_INITIAL_FILE && sc->file[0] == '\0')
+    return TDV_FAIL(err, TDV_EPARSE, "scene %s: [initial] kind = file needs [initial] file",
+                    sc->path);
+  return TDV_OK;
+}
+
+tdv_status tdv_scene_load(const char *path, tdv_scene *sc, tdv_err *err) {
+  tdv_status s = tdv_ini_load_file(path, &schema, sc, NULL, err);
+  if (s == TDV_OK) sc->path = path;
+  return s;
+}
+
+tdv_status tdv_scene_set(tdv_scene *sc, const char *assignment, tdv_err *err) {
+  return tdv_ini_set(assignment, &schema, sc, err);
+}
+
+tdv_status tdv_scene_finish(tdv_scene *sc, tdv_err *err) {
+  resolve_defaults(sc);
+  return tdv_scene_validate(sc, err);
+}
+
+tdv_status tdv_scene_write(FILE *out, const tdv_scene *sc, tdv_err *err) {
+  return tdv_ini_write(out, &schema, sc, err);
+}
+
+long tdv_scene_steps(const tdv_scene *sc) { return lround(sc->duration / sc->dt); }
