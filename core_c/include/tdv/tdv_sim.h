@@ -1,0 +1,79 @@
+/*
+ * tdv_sim.h -- one simulation of the tension-driven Voronoi model: the
+ * opaque state of a run and its time step.  PAPER: alg:tissue-sim.
+ *
+ * A tdv_sim owns the mesh, the per-half-edge tensions, the run's one
+ * gsl_rng (mt19937, seeded from [run] seed), the workspaces of every stage
+ * and a copy of the last good state.  One step is, in this order (written
+ * once, in sim.c): tension feedback -> flattening -> relaxation of the
+ * intrinsic tensions -> T1 stage -> gauge.  Cell vertices (the Voronoi dual)
+ * are a function of the tension triangulation alone and are built when a
+ * step is measured or written.  A failed step restores the state before it,
+ * so the last good state can always be written.  Not thread-safe; no
+ * printing.
+ */
+#ifndef TDV_SIM_H
+#define TDV_SIM_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "tdv_fields.h"
+#include "tdv_ltc.h"
+#include "tdv_mesh.h"
+#include "tdv_scene.h"
+
+typedef struct tdv_sim tdv_sim;
+
+/** One row of series.csv (DESIGN §6; the columns are a contract). */
+typedef struct tdv_sim_row {
+  int64_t step;
+  double t;                /* tau */
+  tdv_idx cells;           /* interior vertices */
+  int64_t t1_total;        /* flips since t = 0 */
+  double t1_rate;          /* flips per cell per tau since the previous row */
+  double q, N, Q;          /* triangle order parameters (tdv_measure.h) */
+  double elongation;       /* sqrt(a_t / a_0), 80/20 percentile box */
+  double aspect_ratio;     /* second-moment aspect ratio relative to t = 0 */
+  tdv_idx bowties;         /* interior edges violating Delaunay after the step */
+  double flatten_residual; /* RMS edge residual of the last flattening */
+  int flatten_iterations;  /* its Gauss-Newton iterations */
+  tdv_idx t1_refused;      /* flips the mesh refused since the previous row */
+} tdv_sim_row;
+
+/** Build the initial condition of scene sc (already finished) with the
+ *  geometry table geo (kept by pointer: it must outlive the sim).  Errors of
+ *  the initial condition are reported as they come (TDV_EDEGEN, TDV_EIO,
+ *  TDV_EPARSE for a bad mesh file...).  NULL on failure. */
+tdv_sim *tdv_sim_alloc(const tdv_scene *sc, const tdv_geom *geo, tdv_err *err);
+
+/** Free; NULL is a no-op. */
+void tdv_sim_free(tdv_sim *s);
+
+/** Advance one step of dt.  On failure the message names the stage
+ *  ("step 123 flatten: ...") and the ids, and the state is restored to the
+ *  one before the step. */
+tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err);
+
+/** Measure the current state into *row (the first call also fixes the
+ *  reference frame of elongation and aspect_ratio).  Resets the per-row
+ *  counters (t1_rate, t1_refused). */
+tdv_status tdv_sim_measure(tdv_sim *s, tdv_sim_row *row, tdv_err *err);
+
+/** Current state, read-only. */
+const tdv_mesh *tdv_sim_mesh(const tdv_sim *s);
+const tdv_fields *tdv_sim_fields(const tdv_sim *s);
+int64_t tdv_sim_step_count(const tdv_sim *s);
+
+/** Cell vertices (circumcentres, [2nf]) and face LTCs ([nf]) of the state
+ *  at the last tdv_sim_measure. */
+const double *tdv_sim_cell_vertices(const tdv_sim *s);
+const tdv_ltc *tdv_sim_ltc(const tdv_sim *s);
+
+/** The column names of series.csv, comma-separated, no newline. */
+const char *tdv_sim_row_header(void);
+
+/** Write one row as CSV (%.17g, C locale, '\n'-terminated).  TDV_EIO. */
+tdv_status tdv_sim_row_write(FILE *out, const tdv_sim_row *row, tdv_err *err);
+
+#endif /* TDV_SIM_H */

@@ -1,0 +1,291 @@
+/*
+ * sim.c -- a run of the tension-driven Voronoi model: state, the order of
+ * work in one time step, and the measurements of an output row.
+ * PAPER: alg:tissue-sim.  Owns the mesh, the tensions, the run's one gsl_rng
+ * and every workspace (allocated once, in tdv_sim_alloc).  Does not write
+ * files (app/cmd_run.c does) and does not print.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_rng.h>
+
+#include "internal.h"
+#include "tdv/tdv_flatten.h"
+#include "tdv/tdv_gauge.h"
+#include "tdv/tdv_init.h"
+#include "tdv/tdv_measure.h"
+#include "tdv/tdv_mesh_io.h"
+#include "tdv/tdv_sim.h"
+#include "tdv/tdv_t1.h"
+#include "tdv/tdv_tension.h"
+#include "tdv/tdv_voronoi.h"
+
+struct tdv_sim {
+  tdv_scene scene;
+  const tdv_geom *geo;
+  gsl_rng *rng;
+
+  tdv_mesh *mesh, *backup;     /* current state, and the state before the step */
+  tdv_fields *fields, *backup_fields;
+
+  tdv_tension_opts tension;
+  tdv_flatten_opts flatten;
+  tdv_flatten_ws *flatten_ws;
+  tdv_flatten_report flatten_report;
+  double *lbar;                /* [ne] flattening targets */
+  tdv_t1_opts t1;
+  int64_t *last_flip;          /* [ne] step of each edge's last flip */
+  double *cc;                  /* [2nf] cell vertices at the last measurement */
+  tdv_measure_ws *measure;
+
+  int64_t step;
+  int64_t t1_total, t1_since_row, refused_since_row, step_at_row;
+  int measured;
+};
+
+const tdv_mesh *tdv_sim_mesh(const tdv_sim *s) { return s->mesh; }
+const tdv_fields *tdv_sim_fields(const tdv_sim *s) { return s->fields; }
+int64_t tdv_sim_step_count(const tdv_sim *s) { return s->step; }
+const double *tdv_sim_cell_vertices(const tdv_sim *s) { return s->cc; }
+const tdv_ltc *tdv_sim_ltc(const tdv_sim *s) { return tdv_measure_ltc(s->measure); }
+
+/* The scene's parameters as the options of each stage. */
+static void configure(tdv_sim *s) {
+  const tdv_scene *sc = &s->scene;
+  s->tension = tdv_tension_opts_default();
+  s->tension.law = sc->law == TDV_SCENE_LAW_POWER ? TDV_LAW_POWER : TDV_LAW_POWER_CUTOFF;
+  s->tension.n = sc->n;
+  s->tension.cutoff = sc->cutoff;
+  s->tension.rate = sc->passive_rate;
+  s->tension.dt = sc->dt;
+  if (sc->has_source) {
+    s->tension.source_strength = sc->source_strength;
+    s->tension.source_angle = sc->source_angle;
+  }
+  s->flatten = tdv_flatten_opts_default();
+  s->flatten.mu_A = sc->mu_area;
+  s->flatten.gtol = sc->gtol;
+  s->flatten.max_iter = sc->max_iter;
+  s->t1 = tdv_t1_opts_default();
+  s->t1.threshold = sc->t1_threshold;
+  s->t1.refractory = sc->t1_refractory;
+}
+
+/* The initial tension triangulation and its tensions. */
+static tdv_status build_initial(tdv_sim *s, tdv_err *err) {
+  const tdv_scene *sc = &s->scene;
+  if (sc->initial_kind == TDV_INITIAL_FILE) {
+    tdv_status st = tdv_mesh_io_read(sc->file, &s->mesh, &s->fields, err);
+    return st;
+  }
+  {
+    tdv_init_opts o = tdv_init_opts_default();
+    o.kind = sc->initial_kind == TDV_INITIAL_HARD_DISKS ? TDV_INIT_HARD_DISKS : TDV_INIT_LATTICE;
+    o.nx = sc->nx;
+    o.ny = sc->ny;
+    o.shear = sc->shear;
+    o.lattice_noise = sc->noise;
+    o.disk_noise = sc->noise;
+    o.rho = sc->rho;
+    tdv_init_disks_reference_chains(o.rho, &o.n_chains, &o.chain_length);
+    s->mesh = tdv_init_build(&o, s->geo, s->rng, err);
+    if (!s->mesh) return err ? err->code : TDV_EINVAL;
+    s->fields = tdv_fields_alloc(2 * s->mesh->ne, err);
+    if (!s->fields) return TDV_ENOMEM;
+    tdv_fields_set_geometric(s->fields, s->mesh);
+  }
+  return TDV_OK;
+}
+
+static tdv_status alloc_workspaces(tdv_sim *s, tdv_err *err) {
+  const tdv_mesh *m = s->mesh;
+  tdv_idx e;
+  s->backup = tdv_mesh_clone(m, err);
+  if (!s->backup) return TDV_ENOMEM;
+  s->backup_fields = tdv_fields_alloc(s->fields->nhe, err);
+  s->flatten_ws = tdv_flatten_ws_alloc(m->nv, m->ne, m->nf, err);
+  s->measure = tdv_measure_ws_alloc(m->nv, m->ne, m->nf, err);
+  s->lbar = tdvi_calloc((size_t)m->ne, sizeof *s->lbar, "flattening targets", err);
+  s->last_flip = tdvi_calloc((size_t)m->ne, sizeof *s->last_flip, "T1 refractory clock", err);
+  s->cc = tdvi_calloc(2 * (size_t)m->nf, sizeof *s->cc, "cell vertices", err);
+  if (!s->backup_fields || !s->flatten_ws || !s->measure || !s->lbar || !s->last_flip || !s->cc)
+    return TDV_ENOMEM;
+  for (e = 0; e < m->ne; e++) s->last_flip[e] = INT64_MIN;
+  return TDV_OK;
+}
+
+tdv_sim *tdv_sim_alloc(const tdv_scene *sc, const tdv_geom *geo, tdv_err *err) {
+  tdv_sim *s = tdvi_calloc(1, sizeof *s, "simulation", err);
+  tdv_status st;
+  if (!s) return NULL;
+  s->scene = *sc;
+  s->geo = geo;
+  configure(s);
+  s->rng = gsl_rng_alloc(gsl_rng_mt19937);
+  if (!s->rng) {
+    TDV_FAIL(err, TDV_ENOMEM, "sim: cannot allocate the random number generator");
+    tdv_sim_free(s);
+    return NULL;
+  }
+  gsl_rng_set(s->rng, (unsigned long)sc->seed);
+  st = build_initial(s, err);
+  if (st == TDV_OK) st = tdv_tension_opts_check(&s->tension, err);
+  if (st == TDV_OK) st = tdv_flatten_opts_check(&s->flatten, err);
+  if (st == TDV_OK) st = alloc_workspaces(s, err);
+  if (st != TDV_OK) {
+    tdv_sim_free(s);
+    return NULL;
+  }
+  return s;
+}
+
+void tdv_sim_free(tdv_sim *s) {
+  if (!s) return;
+  gsl_rng_free(s->rng);
+  tdv_mesh_free(s->mesh);
+  tdv_mesh_free(s->backup);
+  tdv_fields_free(s->fields);
+  tdv_fields_free(s->backup_fields);
+  tdv_flatten_ws_free(s->flatten_ws);
+  tdv_measure_ws_free(s->measure);
+  free(s->lbar);
+  free(s->last_flip);
+  free(s->cc);
+  free(s);
+}
+
+/* dst <- src for two meshes of the same sizes (flips never change sizes). */
+static void copy_state(tdv_mesh *dst, tdv_fields *dfields, const tdv_mesh *src,
+                       const tdv_fields *sfields) {
+  size_t nv = (size_t)src->nv, nhe = 2 * (size_t)src->ne, nf = (size_t)src->nf;
+  memcpy(dst->x, src->x, nv * sizeof *dst->x);
+  memcpy(dst->y, src->y, nv * sizeof *dst->y);
+  memcpy(dst->vert_he, src->vert_he, nv * sizeof *dst->vert_he);
+  memcpy(dst->he_next, src->he_next, nhe * sizeof *dst->he_next);
+  memcpy(dst->he_prev, src->he_prev, nhe * sizeof *dst->he_prev);
+  memcpy(dst->he_orig, src->he_orig, nhe * sizeof *dst->he_orig);
+  memcpy(dst->he_face, src->he_face, nhe * sizeof *dst->he_face);
+  memcpy(dst->face_he, src->face_he, nf * sizeof *dst->face_he);
+  memcpy(dfields->T, sfields->T, nhe * sizeof *dfields->T);
+  memcpy(dfields->Tp, sfields->Tp, nhe * sizeof *dfields->Tp);
+}
+
+/* Every face strictly counter-clockwise after the flattening (exact sign):
+   an inverted tension triangle has no force-balanced cell vertex. */
+static tdv_status check_orientation(const tdv_sim *s, tdv_err *err) {
+  const tdv_mesh *m = s->mesh;
+  tdv_idx f;
+  for (f = 0; f < m->nf; f++) {
+    tdv_idx h = m->face_he[f], a = m->he_orig[h], b = m->he_orig[m->he_next[h]],
+            c = m->he_orig[m->he_prev[h]];
+    double pa[2] = {m->x[a], m->y[a]}, pb[2] = {m->x[b], m->y[b]}, pc[2] = {m->x[c], m->y[c]};
+    if (s->geo->orient2d(pa, pb, pc) <= 0)
+      return TDV_FAIL(err, TDV_EDEGEN, "face %d (vertices %d %d %d) is inverted or flat", f, a,
+                      b, c);
+  }
+  return TDV_OK;
+}
+
+/* Prefix the message of a failed stage with the step and the stage name. */
+static tdv_status stage_failed(tdv_sim *s, const char *stage, tdv_status st, tdv_err *err) {
+  if (err) {
+    /* The stage's message keeps as much of its text as fits after the
+       prefix; truncation is accepted (the prefix matters most). */
+    char inner[sizeof err->msg], prefix[64];
+    size_t np;
+    memcpy(inner, err->msg, sizeof inner);
+    np = (size_t)snprintf(prefix, sizeof prefix, "step %lld %s: ", (long long)(s->step + 1),
+                          stage);
+    memcpy(err->msg, prefix, np);
+    memcpy(err->msg + np, inner, sizeof err->msg - np - 1);
+    err->msg[sizeof err->msg - 1] = '\0';
+    err->code = st;
+  }
+  copy_state(s->mesh, s->fields, s->backup, s->backup_fields);
+  return st;
+}
+
+/* PAPER: alg:tissue-sim -- the order of work in one step, written once. */
+tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
+  tdv_t1_report t1 = {0, 0};
+  tdv_gauge_map map;
+  tdv_status st;
+  copy_state(s->backup, s->backup_fields, s->mesh, s->fields);
+
+  /* 1. Feedback on each triangle's own half-edge tensions (eq:tension-dyn). */
+  st = tdv_tension_step(s->mesh, s->fields, &s->tension, err);
+  if (st != TDV_OK) return stage_failed(s, "tension", st, err);
+  /* 2. Flattening: positions fit the mean of the two half-edge targets. */
+  st = tdv_flatten_targets(s->mesh, s->fields, s->lbar, err);
+  if (st == TDV_OK)
+    st = tdv_flatten_solve(s->mesh, s->lbar, s->geo, &s->flatten, s->flatten_ws,
+                           &s->flatten_report, err);
+  if (st == TDV_OK) st = check_orientation(s, err);
+  if (st != TDV_OK) return stage_failed(s, "flatten", st, err);
+  /* 3. Intrinsic tensions relax toward the geometric lengths. */
+  st = tdv_flatten_relax(s->mesh, s->fields, s->scene.relax, s->scene.dt, err);
+  if (st != TDV_OK) return stage_failed(s, "relax", st, err);
+  /* 4. The dual (cell vertices) depends on the positions alone: it is built
+        when the state is measured; step 5 decides on the same positions
+        with the exact in-circle predicate, which is the sign of the Voronoi
+        interface length (eq:Delaunay). */
+  /* 5. T1s: most negative interface first, handover onto the new edge. */
+  st = tdv_t1_stage(s->mesh, s->fields, s->geo, &s->t1, s->step + 1, s->last_flip, NULL, 0, &t1,
+                    err);
+  if (st != TDV_OK) return stage_failed(s, "t1", st, err);
+  /* 6. Gauge: the previous step's area, centre and orientation. */
+  st = tdv_gauge_apply(s->mesh, s->backup->x, s->backup->y, &map, err);
+  if (st != TDV_OK) return stage_failed(s, "gauge", st, err);
+
+  s->step++;
+  s->t1_total += t1.flips;
+  s->t1_since_row += t1.flips;
+  s->refused_since_row += t1.refused;
+  return TDV_OK;
+}
+
+tdv_status tdv_sim_measure(tdv_sim *s, tdv_sim_row *row, tdv_err *err) {
+  tdv_measure ms;
+  tdv_status st = tdv_voronoi_vertices(s->mesh, s->geo, s->cc, err);
+  double interval;
+  if (st == TDV_OK) st = tdv_measure_take(s->measure, s->mesh, s->geo, s->cc, !s->measured, &ms, err);
+  if (st != TDV_OK) return st;
+  interval = (double)(s->step - s->step_at_row) * s->scene.dt;
+  memset(row, 0, sizeof *row);
+  row->step = s->step;
+  row->t = (double)s->step * s->scene.dt;
+  row->cells = ms.cells;
+  row->t1_total = s->t1_total;
+  row->t1_rate = interval > 0 ? (double)s->t1_since_row / ((double)ms.cells * interval) : 0;
+  row->q = ms.q;
+  row->N = ms.N;
+  row->Q = ms.Q;
+  row->elongation = ms.elongation;
+  row->aspect_ratio = ms.aspect_ratio;
+  row->bowties = ms.bowties;
+  row->flatten_residual = s->flatten_report.rms_edge;
+  row->flatten_iterations = s->flatten_report.iterations;
+  row->t1_refused = (tdv_idx)s->refused_since_row;
+  s->t1_since_row = 0;
+  s->refused_since_row = 0;
+  s->step_at_row = s->step;
+  s->measured = 1;
+  return TDV_OK;
+}
+
+const char *tdv_sim_row_header(void) {
+  return "step,t,cells,t1_total,t1_rate,q,N,Q,elongation,aspect_ratio,bowties,"
+         "flatten_residual,flatten_iterations,t1_refused";
+}
+
+tdv_status tdv_sim_row_write(FILE *out, const tdv_sim_row *r, tdv_err *err) {
+  int n = fprintf(out, "%lld,%.17g,%d,%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%d,%d\n",
+                  (long long)r->step, r->t, r->cells, (long long)r->t1_total, r->t1_rate, r->q,
+                  r->N, r->Q, r->elongation, r->aspect_ratio, r->bowties, r->flatten_residual,
+                  r->flatten_iterations, r->t1_refused);
+  if (n < 0) return TDV_FAIL(err, TDV_EIO, "series: write failed");
+  return TDV_OK;
+}
