@@ -27,6 +27,7 @@ if(TDV_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)

@@ -59,7 +59,7 @@ tdv_status tdv_app_mkdir(const char *path, tdv_err *err) {
   char tmp[1024];
   size_t i, len = strlen(path);
   if (len == 0 || len >= sizeof tmp) {
-    if (err) snprintf(err->msg, sizeof err->msg, "output folder name '%s' is empty or too long", path);
+    if (err) snprintf(err->msg, sizeof err->msg, "output folder name '%.200s' is empty or too long", path);
     return TDV_EIO;
   }
   memcpy(tmp, path, len + 1);
@@ -67,7 +67,7 @@ tdv_status tdv_app_mkdir(const char *path, tdv_err *err) {
     if (tmp[i] != '/' && tmp[i] != '\0') continue;
     tmp[i] = '\0';
     if (mkdir(tmp, 0777) != 0 && errno != EEXIST) {
-      if (err) snprintf(err->msg, sizeof err->msg, "cannot create folder '%s': %s", tmp, strerror(errno));
+      if (err) snprintf(err->msg, sizeof err->msg, "cannot create folder '%.200s': %s", tmp, strerror(errno));
       return TDV_EIO;
     }
     tmp[i] = path[i];

@@ -1,0 +1,83 @@
+/*
+ * predicates.cpp -- orientation and in-circle signs: exact (CGAL's filtered
+ * Epick predicates) and plain double (Shewchuk's orient2dfast and
+ * incirclefast, NOT robust; kept to measure what exactness buys, DESIGN §2).
+ *
+ * Sign conventions.  CGAL's orientation() returns LEFT_TURN (= +1) when c is
+ * left of a->b, our +1.  CGAL's side_of_oriented_circle(a, b, c, d) returns
+ * ON_POSITIVE_SIDE (= +1) when d lies left of the oriented circle a->b->c,
+ * i.e. inside it when a, b, c are counter-clockwise: again our +1, and for
+ * clockwise a, b, c it is the sign of the same determinant as the naive one.
+ * So both CGAL enums map to int unchanged.
+ */
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include "guard.hpp"
+
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using P = K::Point_2;
+
+/* Sign of a double; NaN (from inf - inf after overflow) counts as 0. */
+int sign_of(double v) { return (v > 0.0) - (v < 0.0); }
+
+/* Run an exact predicate; the filter's exact fallback allocates (GMP), and
+ * an allocation failure there is the only way it can throw.  A predicate
+ * cannot report an error, so it then answers 0: "collinear" / "co-circular",
+ * the answer under which the core neither flips an edge nor accepts a
+ * triangle as proper, so a failed decision never changes the topology. */
+template <class F>
+int guarded_sign(F &&body) noexcept {
+  int s = 0;
+  tdvcg_guarded(nullptr, [&]() {
+    s = body();
+    return TDVCG_OK;
+  });
+  return s;
+}
+
+}  // namespace
+
+int tdvcg_orient2d(const double a[2], const double b[2],
+                   const double c[2]) noexcept {
+  return guarded_sign([&]() {
+    return static_cast<int>(
+        CGAL::orientation(P(a[0], a[1]), P(b[0], b[1]), P(c[0], c[1])));
+  });
+}
+
+int tdvcg_incircle(const double a[2], const double b[2], const double c[2],
+                   const double d[2]) noexcept {
+  return guarded_sign([&]() {
+    return static_cast<int>(CGAL::side_of_oriented_circle(
+        P(a[0], a[1]), P(b[0], b[1]), P(c[0], c[1]), P(d[0], d[1])));
+  });
+}
+
+/* Shewchuk's orient2dfast: c as origin, one 2x2 determinant. */
+int tdvcg_orient2d_naive(const double a[2], const double b[2],
+                         const double c[2]) noexcept {
+  const double acx = a[0] - c[0], bcx = b[0] - c[0];
+  const double acy = a[1] - c[1], bcy = b[1] - c[1];
+  return sign_of(acx * bcy - acy * bcx);
+}
+
+/* Shewchuk's incirclefast: d as origin, the 3x3 lifted determinant
+ *   | adx ady adx^2+ady^2 |
+ *   | bdx bdy bdx^2+bdy^2 |
+ *   | cdx cdy cdx^2+cdy^2 |
+ * expanded along the lifted column. */
+int tdvcg_incircle_naive(const double a[2], const double b[2],
+                         const double c[2], const double d[2]) noexcept {
+  const double adx = a[0] - d[0], ady = a[1] - d[1];
+  const double bdx = b[0] - d[0], bdy = b[1] - d[1];
+  const double cdx = c[0] - d[0], cdy = c[1] - d[1];
+  const double abdet = adx * bdy - bdx * ady;
+  const double bcdet = bdx * cdy - cdx * bdy;
+  const double cadet = cdx * ady - adx * cdy;
+  const double alift = adx * adx + ady * ady;
+  const double blift = bdx * bdx + bdy * bdy;
+  const double clift = cdx * cdx + cdy * cdy;
+  return sign_of(alift * bcdet + blift * cadet + clift * abdet);
+}

@@ -1,0 +1,75 @@
+/*
+ * geom_cgal.c -- fills the geometric traits table (tdv_geom.h) from the
+ * bridge; the only core file that sees tdvcg.h.
+ *
+ * Predicates are the bridge functions themselves (same signature, cannot
+ * fail).  Constructions, Delaunay and least squares go through adapters that
+ * map the bridge's status one to one where the meaning is the same, and
+ * anything else (a caught C++ exception) to TDV_EBRIDGE, keeping the
+ * bridge's message behind a "geom: " prefix.
+ */
+#include "tdv/tdv_geom.h"
+
+#include "../src/internal.h"
+#include "tdvcg/tdvcg.h"
+
+static tdv_status from_bridge(tdvcg_status s, const tdvcg_error *be,
+                              tdv_err *err) {
+  tdv_status code;
+  switch (s) {
+    case TDVCG_OK: return TDV_OK;
+    case TDVCG_EINVAL: code = TDV_EINVAL; break;
+    case TDVCG_ENOMEM: code = TDV_ENOMEM; break;
+    case TDVCG_ECAPACITY: code = TDV_ERANGE; break;
+    case TDVCG_EDEGENERATE: code = TDV_EDEGEN; break;
+    case TDVCG_ENOCONV: code = TDV_ENOCONV; break;
+    default: code = TDV_EBRIDGE; break;
+  }
+  return TDV_FAIL(err, code, "geom: %s (%s)", be->msg, tdvcg_strstatus(s));
+}
+
+static tdv_status circumcenter_double(const double a[2], const double b[2],
+                                      const double c[2], double out[2],
+                                      tdv_err *err) {
+  tdvcg_error be = {TDVCG_OK, ""};
+  return from_bridge(tdvcg_circumcenter(a, b, c, 0, out, &be), &be, err);
+}
+
+static tdv_status circumcenter_exact(const double a[2], const double b[2],
+                                     const double c[2], double out[2],
+                                     tdv_err *err) {
+  tdvcg_error be = {TDVCG_OK, ""};
+  return from_bridge(tdvcg_circumcenter(a, b, c, 1, out, &be), &be, err);
+}
+
+static tdv_status delaunay(size_t n, const double *xy, int32_t *tri,
+                           size_t cap, size_t *n_tri, tdv_err *err) {
+  tdvcg_error be = {TDVCG_OK, ""};
+  return from_bridge(tdvcg_delaunay(n, xy, tri, cap, n_tri, &be), &be, err);
+}
+
+static tdv_status lsq_solve(int32_t m, int32_t n, size_t nnz,
+                            const int32_t *rows, const int32_t *cols,
+                            const double *vals, const double *b,
+                            double damping, double *x, tdv_err *err) {
+  tdvcg_error be = {TDVCG_OK, ""};
+  return from_bridge(
+      tdvcg_lsq_solve(m, n, nnz, rows, cols, vals, b, damping, x, &be), &be,
+      err);
+}
+
+/* A mode value outside its enum selects the default (exact predicates,
+ * double constructions), which g->predicates / g->constructions then name. */
+void tdv_geom_cgal(tdv_geom *g, tdv_predicates p, tdv_constructions c) {
+  const int naive = p == TDV_PREDICATES_NAIVE;
+  g->predicates = naive ? TDV_PREDICATES_NAIVE : TDV_PREDICATES_EXACT;
+  g->constructions = c == TDV_CONSTRUCTIONS_EXACT ? TDV_CONSTRUCTIONS_EXACT
+                                                  : TDV_CONSTRUCTIONS_DOUBLE;
+  g->orient2d = naive ? tdvcg_orient2d_naive : tdvcg_orient2d;
+  g->incircle = naive ? tdvcg_incircle_naive : tdvcg_incircle;
+  g->circumcenter = g->constructions == TDV_CONSTRUCTIONS_EXACT
+                        ? circumcenter_exact
+                        : circumcenter_double;
+  g->delaunay = delaunay;
+  g->lsq_solve = lsq_solve;
+}
