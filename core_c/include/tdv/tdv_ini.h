@@ -10,7 +10,16 @@
  * A missing required key is reported with the file name.  Nothing is
  * clamped.  A section is "present" when its header or any of its keys
  * appears; its presence flag (an int in the struct) is then set to 1: a
- * component whose section is absent is not modelled (DESIGN §5).
+ * component whose section is absent is not modelled (DESIGN §5).  A
+ * required key is required when its section is present (always, for a
+ * section without a flag).
+ * Syntax: "[section]" and "key = value" lines, comments from ';' or '#' at
+ * the start of a line or from " ;" inside one, lines of at most 197
+ * characters.  Refused: "key: value", an indented line after a key (inih
+ * would merge it into that value), text after "]", a section given twice.
+ * Numbers are decimal in the C locale ("0.5", "-1e-3"; no hex, no "1,5");
+ * inf is written "inf", "+inf" or "-inf"; a decimal too large for a double
+ * ("1e999") is an error, one too small gives 0 or a subnormal.
  * Used by the scene of tdv run, the mean-field scene and kite files.
  */
 #ifndef TDV_INI_H
@@ -58,25 +67,42 @@ typedef struct tdv_ini_schema {
 } tdv_ini_schema;
 
 /** Load the INI text from path into target (defaults already set).
- *  TDV_EIO when the file cannot be read, TDV_EPARSE for every content
- *  error (message "<path>:<line>: [section] key: what is wrong").  On
- *  failure target may be partly written. */
+ *  lines (may be NULL) is an int array [schema->nkeys] that receives, per
+ *  key, the line it was given on (0: not given), so callers can name
+ *  file:line when a value is legal alone but wrong in context (e.g. a
+ *  mis-oriented kite).  TDV_EIO when the file cannot be read, TDV_EPARSE for
+ *  every content error (message "<path>:<line>: [section] key: what is
+ *  wrong"; the first bad line in the file is reported; a file over 1 MiB
+ *  or holding a NUL byte is refused), TDV_EINVAL for a NULL argument or a
+ *  malformed schema (bad names, unknown section, min > max, no choices),
+ *  TDV_ENOMEM, TDV_EINTERNAL if inih and tdv's line scan disagree (a bug).
+ *  On failure target may be partly written.  O(lines x (keys + sections)). */
 tdv_status tdv_ini_load_file(const char *path, const tdv_ini_schema *schema,
-                             void *target, tdv_err *err);
+                             void *target, int *lines, tdv_err *err);
 
-/** Same, from a NUL-terminated string; name labels messages. */
+/** Same, from a NUL-terminated string; name labels messages (NULL:
+ *  "(string)").  No TDV_EIO. */
 tdv_status tdv_ini_load_string(const char *text, const char *name,
                                const tdv_ini_schema *schema, void *target,
-                               tdv_err *err);
+                               int *lines, tdv_err *err);
 
 /** Apply one command-line override "section.key=value" with the same
- *  checks (messages name "--set").  Marks the section present. */
+ *  checks (messages name "--set section.key"; blanks around the parts are
+ *  ignored; the first '.' ends the section).  Marks the section present.
+ *  TDV_EPARSE for a bad assignment or value, TDV_EINVAL as for loading,
+ *  TDV_ENOMEM.  On failure target is unchanged. */
 tdv_status tdv_ini_set(const char *assignment, const tdv_ini_schema *schema,
                        void *target, tdv_err *err);
 
 /** Write the resolved values as an INI text that loads back to the same
- *  struct: present sections only, every key of each (defaults included),
- *  doubles as %.17g, each key followed by "; doc".  TDV_EIO on write error. */
+ *  struct: present sections (and those without a flag) in schema order,
+ *  every key of each in schema order (defaults included), doubles as %.17g
+ *  (inf as "inf"), choices by name, points as "x y", each line followed by
+ *  "  ; doc" cut to the line limit.  Each value is parsed back before it is
+ *  written: TDV_ERANGE for a non-finite value the key does not allow,
+ *  TDV_EINVAL for a value out of range, a choice index outside the list, a
+ *  key line over 197 characters or a malformed schema; TDV_EIO on a write
+ *  error.  After a failure out holds the lines written before it. */
 tdv_status tdv_ini_write(FILE *out, const tdv_ini_schema *schema,
                          const void *target, tdv_err *err);
 
