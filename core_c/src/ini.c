@@ -34,6 +34,9 @@
 #define MAX_FILE_BYTES ((size_t)1 << 20)
 /* Room for one "[section] key: what is wrong" message. */
 #define WHY_CHARS 200
+/* Capacity limit of a text value: far above any path, small enough that a
+   schema typo (a size_t offset as capacity) is caught. */
+#define MAX_STRING_BYTES 4096
 
 /* ---- small text helpers (C locale: no isspace, no locale tables) ---- */
 
@@ -121,8 +124,9 @@ static tdv_status check_schema(const tdv_ini_schema *sc, tdv_err *err) {
              find_section(sc, k->section, strlen(k->section)) >= 0 &&
              find_key(sc, k->section, strlen(k->section), k->name,
                       strlen(k->name)) == (int)i &&
-             k->type >= TDV_INI_DOUBLE && k->type <= TDV_INI_POINT &&
+             k->type >= TDV_INI_DOUBLE && k->type <= TDV_INI_STRING &&
              (k->type != TDV_INI_CHOICE || valid_choices(k->choices)) &&
+             (k->type != TDV_INI_STRING || (k->max >= 2 && k->max <= MAX_STRING_BYTES)) &&
              k->min <= k->max; /* false for NaN bounds too */
     if (!ok)
       return TDV_FAIL(err, TDV_EINVAL, "ini: schema: key %zu ('%s') is malformed", i,
@@ -298,6 +302,15 @@ static int parse_value(const tdv_ini_key *k, const char *s, void *field, char *w
   if (*s == '\0') {
     snprintf(why, WHY_CHARS, "empty value");
     return 0;
+  }
+  if (k->type == TDV_INI_STRING) {
+    size_t len = strlen(s);
+    if (len + 1 > (size_t)k->max) {
+      snprintf(why, WHY_CHARS, "text longer than %d characters", (int)k->max - 1);
+      return 0;
+    }
+    memcpy(field, s, len + 1);
+    return 1;
   }
   switch (k->type) {
     case TDV_INI_DOUBLE: ok = parse_number(k, s, strlen(s), &v.d[0], why); break;
@@ -631,6 +644,9 @@ static int format_value(const tdv_ini_key *k, const void *field, char *buf, size
       memcpy(&i, field, sizeof i);
       snprintf(buf, n, "%d", i);
       return 1;
+    case TDV_INI_STRING:
+      snprintf(buf, n, "%s", (const char *)field);
+      return 1;
     default:
       memcpy(&i, field, sizeof i);
       while (k->choices[count]) count++;
@@ -642,7 +658,7 @@ static int format_value(const tdv_ini_key *k, const void *field, char *buf, size
 
 static int all_finite(const tdv_ini_key *k, const void *field) {
   double d[2] = {0.0, 0.0};
-  if (k->type == TDV_INI_INT || k->type == TDV_INI_CHOICE) return 1;
+  if (k->type != TDV_INI_DOUBLE && k->type != TDV_INI_POINT) return 1;
   memcpy(d, field, field_size(k->type));
   return isfinite(d[0]) && isfinite(d[1]);
 }
@@ -663,7 +679,9 @@ static tdv_status write_key(FILE *out, const tdv_ini_key *k, const void *target,
                             tdv_err *err) {
   const void *field = (const char *)target + k->offset;
   char val[MAX_LINE_CHARS + 1], line[2 * MAX_LINE_CHARS + 8], why[WHY_CHARS];
-  union { double d[2]; int i; } back;
+  union { double d[2]; int i; char s[MAX_LINE_CHARS + 1]; } back;
+  /* An empty text is "not given": leaving the key out loads back the same. */
+  if (k->type == TDV_INI_STRING && ((const char *)field)[0] == '\0') return TDV_OK;
   if (!format_value(k, field, val, sizeof val))
     return TDV_FAIL(err, TDV_EINVAL, "ini: write: [%s] %s: choice index out of range",
                     k->section, k->name);

@@ -48,6 +48,8 @@ static const tdv_ini_key keys[] = {
     {"initial", "shear", TDV_INI_DOUBLE, OFF(shear), -0.9, 10, NULL, 0,
      "s: tension vertices mapped by diag(sqrt(1+s), 1/sqrt(1+s))"},
     {"initial", "rho", TDV_INI_DOUBLE, OFF(rho), 0.01, 0.9, NULL, 0, "hard disks: packing fraction"},
+    {"initial", "file", TDV_INI_STRING, OFF(file), 0, TDV_SCENE_PATH_MAX, NULL, 0,
+     "kind = file: path of a final.mesh to start from"},
     {"tension", "law", TDV_INI_CHOICE, OFF(law), 0, 0, laws, 0, "power_cutoff (code) | power (paper)"},
     {"tension", "n", TDV_INI_DOUBLE, OFF(n), 1, 20, NULL, 0, "feedback exponent"},
     {"tension", "cutoff", TDV_INI_DOUBLE, OFF(cutoff), 0, 10, NULL, 0,

@@ -511,3 +511,45 @@ TEST_CASE("ini: bad arguments and schemas are TDV_EINVAL", "[unit]") {
   k.type = static_cast<tdv_ini_type>(9);
   bad(ok_sec, 1, &k, 1);
 }
+
+namespace {
+struct text_scene {
+  char path[8]; // [io] path, capacity 8 bytes: at most 7 characters
+};
+const tdv_ini_section text_sections[] = {{"io", TDV_INI_ALWAYS, "files"}};
+const tdv_ini_key text_keys[] = {
+    {"io", "path", TDV_INI_STRING, offsetof(text_scene, path), 0, 8, nullptr, 0, "a path"}};
+const tdv_ini_schema text_schema = {text_sections, 1, text_keys, 1};
+} // namespace
+
+TEST_CASE("text values: trimmed, bounded by their capacity, empty means not given",
+          "[unit][ini]") {
+  text_scene t;
+  tdv_err e{};
+  std::memset(&t, 0, sizeof t);
+  REQUIRE(tdv_ini_load_string("[io]\npath =  a b.ini  ; comment\n", "s.ini", &text_schema, &t,
+                              nullptr, &e) == TDV_OK);
+  CHECK(std::string(t.path) == "a b.ini"); // 7 characters + NUL fill the capacity
+  REQUIRE(tdv_ini_load_string("[io]\npath = abcdefgh\n", "s.ini", &text_schema, &t, nullptr,
+                              &e) == TDV_EPARSE);
+  CHECK(std::string(e.msg).find("s.ini:2:") != std::string::npos);
+  CHECK(std::string(e.msg).find("longer than 7") != std::string::npos);
+  CHECK(std::string(t.path) == "a b.ini"); // untouched by the failed key
+
+  // Written and loaded back: the same text; an empty text is left out.
+  char buf[256] = {0};
+  FILE *f = fmemopen(buf, sizeof buf, "w");
+  REQUIRE(tdv_ini_write(f, &text_schema, &t, &e) == TDV_OK);
+  std::fclose(f);
+  CHECK(std::string(buf).find("path = a b.ini") != std::string::npos);
+  text_scene back;
+  std::memset(&back, 0, sizeof back);
+  REQUIRE(tdv_ini_load_string(buf, "w.ini", &text_schema, &back, nullptr, &e) == TDV_OK);
+  CHECK(std::memcmp(&back, &t, sizeof t) == 0);
+  std::memset(&t, 0, sizeof t);
+  std::memset(buf, 0, sizeof buf);
+  f = fmemopen(buf, sizeof buf, "w");
+  REQUIRE(tdv_ini_write(f, &text_schema, &t, &e) == TDV_OK);
+  std::fclose(f);
+  CHECK(std::string(buf).find("path") == std::string::npos);
+}

@@ -34,7 +34,9 @@ typedef enum tdv_ini_type {
   TDV_INI_DOUBLE = 0, /* double */
   TDV_INI_INT = 1,    /* int (decimal, no fraction) */
   TDV_INI_CHOICE = 2, /* int: index into choices[] */
-  TDV_INI_POINT = 3   /* double[2]: two numbers separated by blanks */
+  TDV_INI_POINT = 3,  /* double[2]: two numbers separated by blanks */
+  TDV_INI_STRING = 4  /* char[max]: the trimmed text, NUL-terminated; max is
+                         the capacity in bytes (2..4096), min is unused */
 } tdv_ini_type;
 
 #define TDV_INI_REQUIRED 1u  /* the key must be given */
