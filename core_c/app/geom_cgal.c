@@ -60,6 +60,17 @@ static tdv_status lsq_solve(int32_t m, int32_t n, size_t nnz,
 
 /* A mode value outside its enum selects the default (exact predicates,
  * double constructions), which g->predicates / g->constructions then name. */
+static tdv_status lsq_cg(int32_t m, int32_t np, const double *xy, size_t nnz,
+                         const int32_t *rows, const int32_t *cols,
+                         const double *vals, const double *b, double damping,
+                         double rtol, int32_t max_iter, double *x,
+                         int32_t *iterations, tdv_err *err) {
+  tdvcg_error be = {TDVCG_OK, ""};
+  return from_bridge(tdvcg_lsq_cg(m, np, xy, nnz, rows, cols, vals, b, damping,
+                                  rtol, max_iter, x, iterations, &be),
+                     &be, err);
+}
+
 void tdv_geom_cgal(tdv_geom *g, tdv_predicates p, tdv_constructions c) {
   const int naive = p == TDV_PREDICATES_NAIVE;
   g->predicates = naive ? TDV_PREDICATES_NAIVE : TDV_PREDICATES_EXACT;
@@ -72,4 +83,5 @@ void tdv_geom_cgal(tdv_geom *g, tdv_predicates p, tdv_constructions c) {
                         : circumcenter_double;
   g->delaunay = delaunay;
   g->lsq_solve = lsq_solve;
+  g->lsq_cg = lsq_cg;
 }

@@ -117,6 +117,25 @@ tdvcg_status tdvcg_lsq_solve(int32_t m, int32_t n, size_t nnz,
                              double damping, double *x,
                              tdvcg_error *err) TDVCG_NOEXCEPT;
 
+/** The same damped least squares, n = 2 np unknowns whose column pairs
+ *  (2i, 2i+1) belong to point i at xy[2i], xy[2i+1] (the x, y unknowns of a
+ *  mesh vertex), by conjugate gradients on the normal equations
+ *  (A^T A + damping I) x = A^T b, preconditioned by a geometric multigrid
+ *  V-cycle on regular grids over the points (lsq_cg.cpp).  x[n] holds the
+ *  initial guess on entry and the solution on return; the iteration stops
+ *  when |A^T b - (A^T A + damping I) x| <= rtol |A^T b|.  *iterations (may
+ *  be NULL) gets the CG iterations done.  O(n) per iteration.
+ *  Errors: TDVCG_EINVAL (bad sizes, index out of range, non-finite input or
+ *  guess, damping not > 0, rtol not in (0, 1), max_iter < 0),
+ *  TDVCG_ENOCONV (max_iter iterations without reaching rtol, a failed
+ *  coarsest factorisation, or a non-finite result).  x untouched on
+ *  failure. */
+tdvcg_status tdvcg_lsq_cg(int32_t m, int32_t np, const double *xy, size_t nnz,
+                          const int32_t *rows, const int32_t *cols,
+                          const double *vals, const double *b, double damping,
+                          double rtol, int32_t max_iter, double *x,
+                          int32_t *iterations, tdvcg_error *err) TDVCG_NOEXCEPT;
+
 #ifdef __cplusplus
 }
 #endif

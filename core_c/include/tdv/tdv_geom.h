@@ -54,6 +54,18 @@ typedef struct tdv_geom {
                           const int32_t *rows, const int32_t *cols,
                           const double *vals, const double *b, double damping,
                           double *x, tdv_err *err);
+
+  /** The same x[2 np] for A whose column pairs (2i, 2i+1) belong to point i
+   *  at xy[2i], xy[2i+1], by conjugate gradients preconditioned by
+   *  geometric multigrid; damping > 0; x holds the initial guess on entry;
+   *  stops at relative normal-equation residual rtol (0 < rtol < 1), else
+   *  TDV_ENOCONV after max_iter iterations (x untouched).  *iterations may
+   *  be NULL. */
+  tdv_status (*lsq_cg)(int32_t m, int32_t np, const double *xy, size_t nnz,
+                       const int32_t *rows, const int32_t *cols,
+                       const double *vals, const double *b, double damping,
+                       double rtol, int32_t max_iter, double *x,
+                       int32_t *iterations, tdv_err *err);
 } tdv_geom;
 
 /** Fill *g with the bridge's functions for the given modes.  Defined in

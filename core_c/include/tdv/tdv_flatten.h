@@ -1,0 +1,141 @@
+/*
+ * tdv_flatten.h -- flattening: move the tension vertices so that edge
+ * lengths fit the intrinsic tensions in least squares, then relax the
+ * intrinsic tensions toward the new lengths.  PAPER: alg:tissue-sim (steps
+ * 2 and 3); reference_code.md §2.3, §3.1-§3.3.
+ *
+ * Objective over all positions t_i (reference §3.1):
+ *   E = 1/2 sum_e (|t_a - t_b| - lbar_e)^2
+ *     + (mu_A/2) [ w sum_f relu(c A0 - A_f)^2 + sum_f (A_f - A0)^2 ],
+ * lbar_e the target of edge e (tdv_flatten_targets: the mean of its two
+ * half-edges' T), A_f the signed (counter-clockwise positive) area of face
+ * f, w = relu_weight (100) and c = relu_frac (1/4).  The area pull fixes the
+ * global scale and the relu keeps triangles from collapsing or inverting;
+ * E is invariant under rigid motions, which nothing pins (the gauge stage,
+ * tdv_gauge.h, removes drift).  Minimised by Levenberg-Marquardt on the
+ * residual vector r = (edge residuals, sqrt(mu_A)(A_f - A0),
+ * sqrt(w mu_A) relu(c A0 - A_f)), E = |r|^2 / 2, each linear step solved
+ * by the bridge on the sparse Jacobian (geo->lsq_cg, multigrid-preconditioned
+ * CG, by default; geo->lsq_solve, sparse Cholesky, on request); the damping
+ * also removes the rigid-motion null space of J^T J.  Builds J and r; the
+ * bridge solves.
+ */
+#ifndef TDV_FLATTEN_H
+#define TDV_FLATTEN_H
+
+#include "tdv_fields.h"
+#include "tdv_geom.h"
+#include "tdv_mesh.h"
+
+/** How each linear least-squares step is solved. */
+typedef enum tdv_flatten_solver {
+  /* geo->lsq_cg: conjugate gradients preconditioned by geometric multigrid,
+   * to relative residual `forcing`; O(n) per iteration (default). */
+  TDV_FLATTEN_MULTIGRID = 0,
+  /* geo->lsq_solve: sparse Cholesky, exact; O(n^1.5) on planar meshes. */
+  TDV_FLATTEN_CHOLESKY = 1
+} tdv_flatten_solver;
+
+/** Options of the flattening; plain values, tdv_flatten_opts_default(). */
+typedef struct tdv_flatten_opts {
+  double mu_A;        /* area modulus, >= 0; default 0.01 (reference) */
+  double A0;          /* reference triangle area, > 0; default sqrt(3)/4 */
+  double relu_weight; /* weight w of the anti-collapse term, >= 0; 100 */
+  double relu_frac;   /* its threshold c A0 as a fraction c of A0, >= 0; 1/4 */
+  double gtol;        /* stop when max |dE/dx| <= gtol * Lbar, Lbar the mean
+                         target; > 0; default 1e-10 (see flatten.c) */
+  double xtol;        /* or when an accepted step moves no coordinate by
+                         more than xtol * (Lbar + max |x|); >= 0; 1e-14 */
+  double damping;     /* smallest Levenberg-Marquardt damping lambda, added
+                         as lambda |dx|^2 (units of J^T J, i.e. 1), > 0;
+                         default 1e-9 */
+  int max_iter;       /* linear solves allowed, >= 1; default 50 */
+  tdv_flatten_solver solver; /* default TDV_FLATTEN_MULTIGRID */
+  double forcing;     /* multigrid: relative residual of each linear solve,
+                         in (0, 1); default 1e-3 (see flatten.c) */
+  int cg_max_iter;    /* multigrid: CG iterations per solve, >= 1; 200 */
+} tdv_flatten_opts;
+
+/** The defaults listed above. */
+tdv_flatten_opts tdv_flatten_opts_default(void);
+
+/** Validate opt against the ranges above; TDV_EINVAL naming the field. */
+tdv_status tdv_flatten_opts_check(const tdv_flatten_opts *opt, tdv_err *err);
+
+/** What one solve did, measured at the positions it returns (or, on
+ *  failure, at the best positions it reached, which are not committed). */
+typedef struct tdv_flatten_report {
+  int iterations;   /* linear solves performed (0: already converged) */
+  double rms_edge;  /* sqrt(mean_e r_e^2), r_e = |t_a - t_b| - lbar_e */
+  double max_grad;  /* max_i |dE/dx_i| */
+  double energy;    /* E */
+} tdv_flatten_report;
+
+/** Workspace for meshes of nv vertices, ne edges and nf faces: the Jacobian
+ *  triplets, residuals and trial positions, allocated once.  Opaque. */
+typedef struct tdv_flatten_ws tdv_flatten_ws;
+
+/** Allocate; NULL with err filled (TDV_EINVAL for counts < 1 or too large
+ *  for int32 triplet indices, TDV_ENOMEM).  O(nv + ne + nf) memory. */
+tdv_flatten_ws *tdv_flatten_ws_alloc(tdv_idx nv, tdv_idx ne, tdv_idx nf,
+                                     tdv_err *err);
+
+/** Free; NULL is a no-op. */
+void tdv_flatten_ws_free(tdv_flatten_ws *ws);
+
+/** Targets of the flattening: lbar[e] = (T[2e] + T[2e+1]) / 2 for every
+ *  edge, boundary edges included (their faceless half-edge enters the mean,
+ *  so a boundary target moves at half its face's rate; reference §2.2).
+ *  TDV_EINVAL when f->nhe != 2 m->ne or a target is not finite and > 0
+ *  (naming the edge); lbar then partly written.  O(ne). */
+tdv_status tdv_flatten_targets(const tdv_mesh *m, const tdv_fields *f,
+                               double *lbar /* [ne] */, tdv_err *err);
+
+/** Energy E of the positions of m against the targets lbar[ne] (> 0), and,
+ *  when grad is non-NULL, its gradient grad[2 nv] = J^T r, ordered
+ *  (x0, y0, x1, y1, ...).  Errors: TDV_EINVAL (bad opt, sizes not those of
+ *  ws, bad target), TDV_EDEGEN (an edge of zero length: no gradient).
+ *  O(ne + nf). */
+tdv_status tdv_flatten_energy(const tdv_mesh *m, const double *lbar,
+                              const tdv_flatten_opts *opt, tdv_flatten_ws *ws,
+                              double *E, double *grad /* [2nv] or NULL */,
+                              tdv_err *err);
+
+/** Minimise E over the positions of m, warm-started from them, and write
+ *  the minimiser into m->x, m->y.  Each iteration solves
+ *      dx = argmin |J dx + r|^2 + lambda |dx|^2
+ *  with geo->lsq_cg (solver multigrid: from dx = 0 to relative residual
+ *  opt->forcing) or geo->lsq_solve (solver cholesky).  A step is accepted
+ *  when E does not increase, or stays within its round-off band while
+ *  max |grad| decreases; lambda then shrinks tenfold down to opt->damping,
+ *  else grows tenfold.  Stops on max |grad| <= gtol Lbar (checked before
+ *  the first solve, so compatible targets cost no solve) or on an accepted
+ *  step below xtol.  rep (may be NULL) gets the report.
+ *  Errors: TDV_EINVAL (NULL, bad opt, geo without the chosen solver, sizes
+ *  differ from ws, bad target), TDV_EDEGEN (a zero-length edge at the
+ *  start), TDV_ENOCONV (max_iter solves without convergence; the message
+ *  names the count, max |grad| and the RMS edge residual; or a linear
+ *  solve that did not converge), and any other status of the solver.
+ *  Positions are committed only on success: on failure m is unchanged
+ *  (accepted iterates always have finite energy, hence finite positions:
+ *  every vertex is in a face).  Cost: O(ne + nf) per iteration plus the
+ *  linear solve (multigrid: O(n) per CG iteration; Cholesky O(n^1.5)).
+ *  Deterministic: arithmetic in id order, no tie-breaks. */
+tdv_status tdv_flatten_solve(tdv_mesh *m, const double *lbar /* [ne] */,
+                             const tdv_geom *geo, const tdv_flatten_opts *opt,
+                             tdv_flatten_ws *ws, tdv_flatten_report *rep,
+                             tdv_err *err);
+
+/** Relax every half-edge's intrinsic total tension toward the geometric
+ *  length l of its edge (reference §2.3), integrated exactly over dt:
+ *      T <- l + (T - l) exp(-relax dt);
+ *  relax = +inf is the exact reset T = l (PAPER: alg:tissue-sim step 3).
+ *  Tp is not touched.  relax in 1/tau (>= 0 or +inf; 400 = the reference's
+ *  e^-2 per step at dt = 0.005), dt in tau (> 0, finite).
+ *  Errors: TDV_EINVAL (bad relax or dt, f->nhe != 2 m->ne), TDV_ERANGE
+ *  naming the half-edge when a new T is not finite and > 0 (a zero-length
+ *  edge reset exactly).  All-or-nothing: f unchanged on failure.  O(ne). */
+tdv_status tdv_flatten_relax(const tdv_mesh *m, tdv_fields *f, double relax,
+                             double dt, tdv_err *err);
+
+#endif /* TDV_FLATTEN_H */

@@ -1,0 +1,481 @@
+// test_flatten.cpp -- least-squares flattening and relaxation
+// (tdv_flatten.h): closed-form minimisers, compatible targets as a no-op,
+// the gradient against finite differences, convergence after a feedback
+// step, all-or-nothing failures, and the exact relaxation.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "mesh_fixtures.h"
+extern "C" {
+#include "tdv/tdv_fields.h"
+#include "tdv/tdv_flatten.h"
+#include "tdv/tdv_tension.h"
+}
+
+namespace {
+struct ws_free {
+  void operator()(tdv_flatten_ws *w) const { tdv_flatten_ws_free(w); }
+};
+using ws_ptr = std::unique_ptr<tdv_flatten_ws, ws_free>;
+struct fields_free {
+  void operator()(tdv_fields *f) const { tdv_fields_free(f); }
+};
+using fields_ptr = std::unique_ptr<tdv_fields, fields_free>;
+
+const double A0 = std::sqrt(3.0) / 4;
+
+double wobble(int k) {  // deterministic numbers in [-1, 1]
+  double v = k * 0.6180339887498949;
+  return 2.0 * (v - std::floor(v)) - 1.0;
+}
+
+ws_ptr make_ws(const tdv_mesh *m) {
+  return ws_ptr(tdv_flatten_ws_alloc(m->nv, m->ne, m->nf, nullptr));
+}
+
+// Lattice with interior points moved by up to `noise` lattice spacings.
+tdvt::mesh_ptr noisy_lattice(int nx, int ny, double a, double noise) {
+  tdvt::tri_list t = tdvt::lattice(nx, ny, a);
+  for (int j = 1; j + 1 < ny; j++)
+    for (int i = 1; i + 1 < nx; i++) {
+      int v = j * nx + i;
+      t.xy[2 * v] += a * noise * wobble(2 * v);
+      t.xy[2 * v + 1] += a * noise * wobble(2 * v + 1);
+    }
+  return tdvt::build(t);
+}
+
+std::vector<double> lengths(const tdv_mesh *m) {
+  std::vector<double> l(m->ne);
+  for (tdv_idx e = 0; e < m->ne; e++) l[e] = tdv_mesh_edge_length(m, e);
+  return l;
+}
+
+bool same_positions(const tdv_mesh *m, const std::vector<double> &x,
+                    const std::vector<double> &y) {
+  for (tdv_idx v = 0; v < m->nv; v++)
+    if (m->x[v] != x[v] || m->y[v] != y[v]) return false;
+  return true;
+}
+
+tdv_status fail_bridge(tdv_err *err) {
+  if (err) {
+    err->code = TDV_EBRIDGE;
+    snprintf(err->msg, sizeof err->msg, "geom: test failure");
+  }
+  return TDV_EBRIDGE;
+}
+tdv_status failing_solve(int32_t, int32_t, size_t, const int32_t *, const int32_t *,
+                         const double *, const double *, double, double *,
+                         tdv_err *err) {
+  return fail_bridge(err);
+}
+tdv_status failing_cg(int32_t, int32_t, const double *, size_t, const int32_t *,
+                      const int32_t *, const double *, const double *, double, double,
+                      int32_t, double *, int32_t *, tdv_err *err) {
+  return fail_bridge(err);
+}
+
+const tdv_flatten_solver solvers[2] = {TDV_FLATTEN_MULTIGRID, TDV_FLATTEN_CHOLESKY};
+const char *solver_name(tdv_flatten_solver s) {
+  return s == TDV_FLATTEN_MULTIGRID ? "multigrid" : "cholesky";
+}
+} // namespace
+
+TEST_CASE("flatten defaults and option checks", "[unit][flatten]") {
+  tdv_flatten_opts o = tdv_flatten_opts_default();
+  CHECK(o.mu_A == 0.01);
+  CHECK(o.A0 == A0);
+  CHECK(o.relu_weight == 100.0);
+  CHECK(o.relu_frac == 0.25);
+  CHECK(o.gtol == 1e-10);
+  CHECK(o.solver == TDV_FLATTEN_MULTIGRID);
+  CHECK(o.forcing == 1e-3);
+  tdv_err err{};
+  CHECK(tdv_flatten_opts_check(&o, &err) == TDV_OK);
+  CHECK(tdv_flatten_opts_check(nullptr, &err) == TDV_EINVAL);
+  tdv_flatten_opts b = o;
+  b.A0 = 0;
+  CHECK(tdv_flatten_opts_check(&b, &err) == TDV_EINVAL);
+  CHECK(std::string(err.msg).find("A0") != std::string::npos);
+  b = o;
+  b.gtol = std::numeric_limits<double>::quiet_NaN();
+  CHECK(tdv_flatten_opts_check(&b, &err) == TDV_EINVAL);
+  b = o;
+  b.max_iter = 0;
+  CHECK(tdv_flatten_opts_check(&b, &err) == TDV_EINVAL);
+  CHECK(std::string(err.msg).find("max_iter") != std::string::npos);
+  b = o;
+  b.mu_A = -1;
+  CHECK(tdv_flatten_opts_check(&b, &err) == TDV_EINVAL);
+  b = o;
+  b.forcing = 1.0;
+  CHECK(tdv_flatten_opts_check(&b, &err) == TDV_EINVAL);
+  b = o;
+  b.solver = (tdv_flatten_solver)5;
+  CHECK(tdv_flatten_opts_check(&b, &err) == TDV_EINVAL);
+  b = o;
+  b.cg_max_iter = 0;
+  CHECK(tdv_flatten_opts_check(&b, &err) == TDV_EINVAL);
+  CHECK(tdv_flatten_ws_alloc(0, 1, 1, &err) == nullptr);
+  CHECK(err.code == TDV_EINVAL);
+  tdv_flatten_ws_free(nullptr);
+}
+
+TEST_CASE("targets are the mean of the two half-edges, boundary included",
+          "[unit][flatten]") {
+  tdvt::mesh_ptr m = tdvt::build(tdvt::lattice(4, 3, 1.0));
+  REQUIRE(m);
+  fields_ptr f(tdv_fields_alloc(2 * m->ne, nullptr));
+  for (tdv_idx h = 0; h < f->nhe; h++) f->T[h] = 1.0 + 0.25 * (h % 3);
+  std::vector<double> lbar(m->ne);
+  REQUIRE(tdv_flatten_targets(m.get(), f.get(), lbar.data(), nullptr) == TDV_OK);
+  for (tdv_idx e = 0; e < m->ne; e++)
+    CHECK(lbar[e] == 0.5 * (f->T[2 * e] + f->T[2 * e + 1]));
+  tdv_err err{};
+  f->T[5] = -f->T[4] - 1.0;  // a negative mean on edge 2
+  CHECK(tdv_flatten_targets(m.get(), f.get(), lbar.data(), &err) == TDV_EINVAL);
+  CHECK(std::string(err.msg).find("edge 2") != std::string::npos);
+  fields_ptr small(tdv_fields_alloc(2, nullptr));
+  CHECK(tdv_flatten_targets(m.get(), small.get(), lbar.data(), &err) == TDV_EINVAL);
+}
+
+TEST_CASE("compatible targets make flattening a no-op", "[unit][flatten]") {
+  tdv_geom geo = tdvt::exact_geom();
+  tdv_flatten_opts o = tdv_flatten_opts_default();
+  tdv_flatten_report rep{};
+  SECTION("unit equilateral lattice: lengths 1, areas A0, gradient 0") {
+    tdvt::mesh_ptr m = tdvt::build(tdvt::lattice(9, 8, 1.0));
+    REQUIRE(m);
+    ws_ptr ws = make_ws(m.get());
+    std::vector<double> x(m->x, m->x + m->nv), y(m->y, m->y + m->nv);
+    std::vector<double> lbar(m->ne, 1.0);
+    REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &geo, &o, ws.get(), &rep,
+                              nullptr) == TDV_OK);
+    CHECK(rep.iterations == 0);
+    CHECK(rep.max_grad < 1e-14);
+    CHECK(rep.rms_edge < 1e-15);
+    CHECK(same_positions(m.get(), x, y));
+  }
+  SECTION("perturbed lattice, no area terms: targets = current lengths") {
+    tdvt::mesh_ptr m = noisy_lattice(9, 8, 1.0, 0.1);
+    REQUIRE(m);
+    ws_ptr ws = make_ws(m.get());
+    std::vector<double> x(m->x, m->x + m->nv), y(m->y, m->y + m->nv);
+    std::vector<double> lbar = lengths(m.get());
+    o.mu_A = 0;
+    REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &geo, &o, ws.get(), &rep,
+                              nullptr) == TDV_OK);
+    CHECK(rep.iterations == 0);
+    CHECK(same_positions(m.get(), x, y));
+  }
+}
+
+TEST_CASE("targets scaled by 1.01 without area terms give the scaled lattice",
+          "[unit][flatten]") {
+  // With mu_A = 0, E = 1/2 sum (l_e - 1.01)^2 >= 0, and the lattice scaled by
+  // 1.01 (about any point, in any rotation) has E = 0: it is the minimiser,
+  // and a triangulated disk with all its edge lengths fixed is rigid, so the
+  // result is that lattice up to a rigid motion.  Check: every length 1.01,
+  // every face counter-clockwise, and pairwise distances of far-apart
+  // vertices those of the scaled lattice.
+  for (tdv_flatten_solver sv : solvers) {
+  INFO("solver " << solver_name(sv));
+  tdvt::mesh_ptr m = tdvt::build(tdvt::lattice(10, 9, 1.0));
+  REQUIRE(m);
+  tdvt::mesh_ptr ref = tdvt::build(tdvt::lattice(10, 9, 1.01));
+  ws_ptr ws = make_ws(m.get());
+  tdv_geom geo = tdvt::exact_geom();
+  tdv_flatten_opts o = tdv_flatten_opts_default();
+  o.mu_A = 0;
+  // Closed-form precision needs a gradient tolerance below the default:
+  // at max |grad| = 1e-10 the softest (long-wavelength) modes may still be
+  // off by ~1e-10 / (their eigenvalue ~1/N).  1e-13 is ~100 x the round-off
+  // floor of this small patch.
+  o.gtol = 1e-13;
+  o.solver = sv;
+  std::vector<double> lbar(m->ne, 1.01);
+  tdv_flatten_report rep{};
+  REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &geo, &o, ws.get(), &rep,
+                            nullptr) == TDV_OK);
+  CHECK(rep.iterations >= 1);
+  CHECK(rep.iterations <= 6);
+  for (tdv_idx e = 0; e < m->ne; e++)
+    CHECK(tdv_mesh_edge_length(m.get(), e) == Approx(1.01).epsilon(1e-12));
+  CHECK(tdv_mesh_check(m.get(), &geo, nullptr) == TDV_OK);
+  for (tdv_idx u : {0, 9, 45, 80, 89})
+    for (tdv_idx v : {4, 37, 62, 85}) {
+      double d = std::hypot(m->x[u] - m->x[v], m->y[u] - m->y[v]);
+      double dr = std::hypot(ref->x[u] - ref->x[v], ref->y[u] - ref->y[v]);
+      CHECK(d == Approx(dr).epsilon(1e-12));
+    }
+  }
+}
+
+TEST_CASE("single equilateral triangle against the area pull: closed form",
+          "[unit][flatten]") {
+  // Targets L = 1.2 on all three edges, area pulled toward A0.  By symmetry
+  // the equilateral triangle of side s is a critical point: each vertex's
+  // gradient (edge part r (u1 + u2), area part along the outward bisector)
+  // points along the bisector, so it vanishes where the energy of the
+  // scaled family vanishes in s.  With A(s) = A0 s^2 and the relu inactive
+  // (A >= A0/4):
+  //   E(s) = 3/2 (s - L)^2 + mu/2 (A0 s^2 - A0)^2,
+  //   dE/ds = 3 (s - L) + 2 mu A0^2 s (s^2 - 1) = 0,
+  // solved below by Newton's method on the scalar equation.
+  const double L = 1.2, mu = 0.01;
+  double s = L;
+  for (int k = 0; k < 50; k++) {
+    double F = 3 * (s - L) + 2 * mu * A0 * A0 * s * (s * s - 1);
+    double dF = 3 + 2 * mu * A0 * A0 * (3 * s * s - 1);
+    s -= F / dF;
+  }
+  for (tdv_flatten_solver sv : solvers) {
+  INFO("solver " << solver_name(sv));
+  tdvt::tri_list t;
+  t.xy = {0, 0, 1.1, 0.05, 0.45, 0.9};  // a rough start
+  t.tri = {0, 1, 2};
+  tdvt::mesh_ptr m = tdvt::build(t);
+  REQUIRE(m);
+  ws_ptr ws = make_ws(m.get());
+  tdv_geom geo = tdvt::exact_geom();
+  tdv_flatten_opts o = tdv_flatten_opts_default();
+  o.gtol = 1e-13;  // closed-form precision (see the scaled-lattice case)
+  o.solver = sv;
+  std::vector<double> lbar(3, L);
+  tdv_flatten_report rep{};
+  REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &geo, &o, ws.get(), &rep,
+                            nullptr) == TDV_OK);
+  CHECK(s < L);  // the pull toward A0 < A(L) shrinks the triangle
+  for (tdv_idx e = 0; e < 3; e++)
+    CHECK(tdv_mesh_edge_length(m.get(), e) == Approx(s).epsilon(1e-12));
+  CHECK(rep.rms_edge == Approx(L - s).epsilon(1e-9));
+  double E_closed = 1.5 * (s - L) * (s - L) + 0.5 * mu * std::pow(A0 * s * s - A0, 2);
+  CHECK(rep.energy == Approx(E_closed).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("energy gradient matches central finite differences", "[unit][flatten]") {
+  // Spacing 0.5 puts the lattice areas at A0/4, the relu threshold; the
+  // perturbation puts some faces below it (relu active) and some above.
+  tdvt::mesh_ptr m = noisy_lattice(5, 5, 0.5, 0.2);
+  REQUIRE(m);
+  ws_ptr ws = make_ws(m.get());
+  tdv_flatten_opts o = tdv_flatten_opts_default();
+  std::vector<double> lbar(m->ne);
+  for (tdv_idx e = 0; e < m->ne; e++) lbar[e] = 0.6 + 0.1 * wobble(e + 300);
+  std::vector<double> g(2 * m->nv);
+  double E;
+  REQUIRE(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &E, g.data(),
+                             nullptr) == TDV_OK);
+  const double h = 1e-6;
+  for (tdv_idx v = 0; v < m->nv; v++)
+    for (int c = 0; c < 2; c++) {
+      double *p = c == 0 ? &m->x[v] : &m->y[v];
+      const double p0 = *p;
+      double Ep, Em;
+      *p = p0 + h;
+      REQUIRE(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &Ep, nullptr,
+                                 nullptr) == TDV_OK);
+      *p = p0 - h;
+      REQUIRE(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &Em, nullptr,
+                                 nullptr) == TDV_OK);
+      *p = p0;
+      CHECK(g[2 * v + c] == Approx((Ep - Em) / (2 * h)).margin(1e-7));
+    }
+}
+
+TEST_CASE("after a feedback step the solve converges to gtol and reports truly",
+          "[unit][flatten]") {
+  std::vector<double> result[2];
+  for (int k = 0; k < 2; k++) {
+  const tdv_flatten_solver sv = solvers[k];
+  INFO("solver " << solver_name(sv));
+  tdvt::mesh_ptr m = noisy_lattice(12, 12, 1.0, 0.1);
+  REQUIRE(m);
+  fields_ptr f(tdv_fields_alloc(2 * m->ne, nullptr));
+  tdv_fields_set_geometric(f.get(), m.get());
+  tdv_tension_opts to = tdv_tension_opts_default();
+  REQUIRE(tdv_tension_step(m.get(), f.get(), &to, nullptr) == TDV_OK);
+  ws_ptr ws = make_ws(m.get());
+  tdv_geom geo = tdvt::exact_geom();
+  tdv_flatten_opts o = tdv_flatten_opts_default();
+  o.solver = sv;
+  std::vector<double> lbar(m->ne);
+  REQUIRE(tdv_flatten_targets(m.get(), f.get(), lbar.data(), nullptr) == TDV_OK);
+  double Lbar = 0;
+  for (double l : lbar) Lbar += l / m->ne;
+  tdv_flatten_report rep{};
+  REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &geo, &o, ws.get(), &rep,
+                            nullptr) == TDV_OK);
+  CHECK(rep.iterations >= 1);
+  CHECK(rep.iterations <= 8);
+  CHECK(rep.max_grad <= o.gtol * Lbar);
+  // The report against values recomputed from the returned positions.
+  std::vector<double> g(2 * m->nv);
+  double E, s = 0, gmax = 0;
+  REQUIRE(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &E, g.data(),
+                             nullptr) == TDV_OK);
+  for (double gi : g) gmax = std::fmax(gmax, std::fabs(gi));
+  for (tdv_idx e = 0; e < m->ne; e++)
+    s += std::pow(tdv_mesh_edge_length(m.get(), e) - lbar[e], 2);
+  CHECK(rep.energy == Approx(E).epsilon(1e-12));
+  CHECK(rep.max_grad == Approx(gmax).margin(1e-15));
+  CHECK(rep.rms_edge == Approx(std::sqrt(s / m->ne)).epsilon(1e-9));
+  CHECK(rep.rms_edge > 0);  // per-triangle increments are not compatible
+  CHECK(tdv_mesh_check(m.get(), &geo, nullptr) == TDV_OK);
+  for (tdv_idx v = 0; v < m->nv; v++) {
+    result[k].push_back(m->x[v]);
+    result[k].push_back(m->y[v]);
+  }
+  }
+  // Both solvers reach the same minimiser: the gradient tolerance bounds
+  // the distance by ~gtol / (smallest eigenvalue ~1/N) ~ 1e-8 here.
+  for (size_t i = 0; i < result[0].size(); i++)
+    CHECK(result[0][i] == Approx(result[1][i]).margin(1e-8));
+}
+
+TEST_CASE("flatten failures leave the positions untouched", "[unit][flatten]") {
+  tdvt::mesh_ptr m = noisy_lattice(8, 8, 1.0, 0.1);
+  REQUIRE(m);
+  ws_ptr ws = make_ws(m.get());
+  tdv_geom geo = tdvt::exact_geom();
+  tdv_flatten_opts o = tdv_flatten_opts_default();
+  std::vector<double> x(m->x, m->x + m->nv), y(m->y, m->y + m->nv);
+  std::vector<double> lbar(m->ne);
+  for (tdv_idx e = 0; e < m->ne; e++) lbar[e] = 1.0 + 0.3 * wobble(e);
+  tdv_err err{};
+  tdv_flatten_report rep{};
+  SECTION("one iteration on a hard problem: TDV_ENOCONV") {
+    o.max_iter = 1;
+    CHECK(tdv_flatten_solve(m.get(), lbar.data(), &geo, &o, ws.get(), &rep, &err) ==
+          TDV_ENOCONV);
+    CHECK(std::string(err.msg).find("after 1 solves") != std::string::npos);
+    CHECK(rep.iterations == 1);
+    CHECK(rep.max_grad > o.gtol);
+  }
+  SECTION("the bridge fails: its status is passed on") {
+    tdv_geom bad = geo;
+    bad.lsq_solve = failing_solve;
+    bad.lsq_cg = failing_cg;
+    for (tdv_flatten_solver sv : solvers) {
+      o.solver = sv;
+      CHECK(tdv_flatten_solve(m.get(), lbar.data(), &bad, &o, ws.get(), &rep, &err) ==
+            TDV_EBRIDGE);
+    }
+  }
+  SECTION("a linear solve that does not converge: TDV_ENOCONV from the bridge") {
+    // 512 unknowns: above the size the multigrid factorises outright, so one
+    // CG iteration cannot reach a relative residual of 1e-12.
+    tdvt::mesh_ptr big = noisy_lattice(16, 16, 1.0, 0.1);
+    ws_ptr bws = make_ws(big.get());
+    std::vector<double> bx(big->x, big->x + big->nv), by(big->y, big->y + big->nv);
+    std::vector<double> bl(big->ne);
+    for (tdv_idx e = 0; e < big->ne; e++) bl[e] = 1.0 + 0.1 * wobble(e);
+    o.cg_max_iter = 1;
+    o.forcing = 1e-12;
+    CHECK(tdv_flatten_solve(big.get(), bl.data(), &geo, &o, bws.get(), &rep, &err) ==
+          TDV_ENOCONV);
+    CHECK(std::string(err.msg).find("lsq_cg") != std::string::npos);
+    CHECK(same_positions(big.get(), bx, by));
+  }
+  SECTION("a zero-length edge: TDV_EDEGEN naming it") {
+    const tdv_idx a = m->he_orig[6], b = m->he_orig[7];  // edge 3
+    m->x[b] = m->x[a];
+    m->y[b] = m->y[a];
+    x[b] = x[a];
+    y[b] = y[a];
+    CHECK(tdv_flatten_solve(m.get(), lbar.data(), &geo, &o, ws.get(), &rep, &err) ==
+          TDV_EDEGEN);
+    CHECK(std::string(err.msg).find("edge 3") != std::string::npos);
+    double E;
+    CHECK(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &E, nullptr, &err) ==
+          TDV_EDEGEN);
+  }
+  SECTION("bad arguments: TDV_EINVAL") {
+    tdv_geom none = geo;
+    none.lsq_solve = nullptr;
+    none.lsq_cg = nullptr;
+    for (tdv_flatten_solver sv : solvers) {
+      o.solver = sv;
+      CHECK(tdv_flatten_solve(m.get(), lbar.data(), &none, &o, ws.get(), &rep, &err) ==
+            TDV_EINVAL);
+    }
+    CHECK(tdv_flatten_solve(m.get(), lbar.data(), nullptr, &o, ws.get(), &rep, &err) ==
+          TDV_EINVAL);
+    lbar[4] = 0.0;
+    CHECK(tdv_flatten_solve(m.get(), lbar.data(), &geo, &o, ws.get(), &rep, &err) ==
+          TDV_EINVAL);
+    CHECK(std::string(err.msg).find("edge 4") != std::string::npos);
+    lbar[4] = 1.0;
+    m->y[3] = std::numeric_limits<double>::infinity();
+    CHECK(tdv_flatten_solve(m.get(), lbar.data(), &geo, &o, ws.get(), &rep, &err) ==
+          TDV_EINVAL);
+    y[3] = m->y[3];
+    tdvt::mesh_ptr other = tdvt::build(tdvt::lattice(3, 3, 1.0));
+    CHECK(tdv_flatten_solve(other.get(), lbar.data(), &geo, &o, ws.get(), &rep,
+                            &err) == TDV_EINVAL);
+    o.damping = 0;
+    CHECK(tdv_flatten_solve(m.get(), lbar.data(), &geo, &o, ws.get(), &rep, &err) ==
+          TDV_EINVAL);
+    double E;
+    CHECK(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &E, nullptr, &err) ==
+          TDV_EINVAL);
+  }
+  CHECK(same_positions(m.get(), x, y));
+}
+
+TEST_CASE("relax: exact exponential, +inf the exact reset, Tp untouched",
+          "[unit][flatten]") {
+  tdvt::mesh_ptr m = noisy_lattice(5, 4, 1.0, 0.1);
+  REQUIRE(m);
+  fields_ptr f(tdv_fields_alloc(2 * m->ne, nullptr));
+  for (tdv_idx h = 0; h < f->nhe; h++) {
+    f->T[h] = 1.0 + 0.2 * wobble(h);
+    f->Tp[h] = 0.1 * wobble(h + 50);
+  }
+  std::vector<double> T0(f->T, f->T + f->nhe), Tp0(f->Tp, f->Tp + f->nhe);
+  SECTION("finite rate: T = l + (T0 - l) e^{-k dt} on every half-edge") {
+    // k = 400 per tau, dt = 0.005: the reference's e^-2 per step.
+    REQUIRE(tdv_flatten_relax(m.get(), f.get(), 400.0, 0.005, nullptr) == TDV_OK);
+    for (tdv_idx h = 0; h < f->nhe; h++) {
+      double l = tdv_mesh_edge_length(m.get(), tdv_he_edge(h));
+      CHECK(f->T[h] == Approx(l + (T0[h] - l) * std::exp(-2.0)).epsilon(1e-15));
+      CHECK(f->Tp[h] == Tp0[h]);
+    }
+    // Two steps of dt equal one of 2 dt (the flow is integrated exactly).
+    fields_ptr g(tdv_fields_alloc(2 * m->ne, nullptr));
+    for (tdv_idx h = 0; h < g->nhe; h++) g->T[h] = T0[h];
+    REQUIRE(tdv_flatten_relax(m.get(), g.get(), 400.0, 0.01, nullptr) == TDV_OK);
+    REQUIRE(tdv_flatten_relax(m.get(), f.get(), 400.0, 0.005, nullptr) == TDV_OK);
+    for (tdv_idx h = 0; h < f->nhe; h++) CHECK(f->T[h] == Approx(g->T[h]).epsilon(1e-14));
+  }
+  SECTION("relax = inf: T = l exactly; relax = 0: nothing changes") {
+    REQUIRE(tdv_flatten_relax(m.get(), f.get(), 0.0, 0.005, nullptr) == TDV_OK);
+    for (tdv_idx h = 0; h < f->nhe; h++) CHECK(f->T[h] == T0[h]);
+    REQUIRE(tdv_flatten_relax(m.get(), f.get(), INFINITY, 0.005, nullptr) == TDV_OK);
+    for (tdv_idx h = 0; h < f->nhe; h++) {
+      CHECK(f->T[h] == tdv_mesh_edge_length(m.get(), tdv_he_edge(h)));
+      CHECK(f->Tp[h] == Tp0[h]);
+    }
+  }
+  SECTION("errors leave T untouched") {
+    tdv_err err{};
+    CHECK(tdv_flatten_relax(m.get(), f.get(), -1.0, 0.005, &err) == TDV_EINVAL);
+    CHECK(tdv_flatten_relax(m.get(), f.get(), NAN, 0.005, &err) == TDV_EINVAL);
+    CHECK(tdv_flatten_relax(m.get(), f.get(), 400.0, 0.0, &err) == TDV_EINVAL);
+    fields_ptr small(tdv_fields_alloc(2, nullptr));
+    CHECK(tdv_flatten_relax(m.get(), small.get(), 400.0, 0.005, &err) == TDV_EINVAL);
+    // A zero-length edge reset exactly would get T = 0.
+    const tdv_idx a = m->he_orig[8], b = m->he_orig[9];  // edge 4
+    m->x[b] = m->x[a];
+    m->y[b] = m->y[a];
+    CHECK(tdv_flatten_relax(m.get(), f.get(), INFINITY, 0.005, &err) == TDV_ERANGE);
+    CHECK(std::string(err.msg).find("half-edge 8") != std::string::npos);
+    for (tdv_idx h = 0; h < f->nhe; h++) CHECK(f->T[h] == T0[h]);
+  }
+}
