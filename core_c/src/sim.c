@@ -38,6 +38,10 @@ struct tdv_sim {
   double *lbar;                /* [ne] flattening targets */
   tdv_t1_opts t1;
   int64_t *last_flip;          /* [ne] step of each edge's last flip */
+  tdv_idx *flipped;            /* [flipped_cap] edges flipped by the last T1 stage */
+  tdv_idx flipped_cap, nflipped;
+  tdv_sim_hook hook;
+  void *hook_ctx;
   double *cc;                  /* [2nf] cell vertices at the last measurement */
   tdv_measure_ws *measure;
 
@@ -50,6 +54,20 @@ const tdv_mesh *tdv_sim_mesh(const tdv_sim *s) { return s->mesh; }
 const tdv_fields *tdv_sim_fields(const tdv_sim *s) { return s->fields; }
 int64_t tdv_sim_step_count(const tdv_sim *s) { return s->step; }
 const double *tdv_sim_cell_vertices(const tdv_sim *s) { return s->cc; }
+
+void tdv_sim_set_hook(tdv_sim *s, tdv_sim_hook fn, void *ctx) {
+  s->hook = fn;
+  s->hook_ctx = ctx;
+}
+
+const tdv_idx *tdv_sim_last_flips(const tdv_sim *s, tdv_idx *n) {
+  *n = s->nflipped < s->flipped_cap ? s->nflipped : s->flipped_cap;
+  return s->flipped;
+}
+
+static void enter_stage(tdv_sim *s, tdv_sim_stage st) {
+  if (s->hook) s->hook(s->hook_ctx, st);
+}
 const tdv_ltc *tdv_sim_ltc(const tdv_sim *s) { return tdv_measure_ltc(s->measure); }
 
 /* The scene's parameters as the options of each stage. */
@@ -111,7 +129,12 @@ static tdv_status alloc_workspaces(tdv_sim *s, tdv_err *err) {
   s->lbar = tdvi_calloc((size_t)m->ne, sizeof *s->lbar, "flattening targets", err);
   s->last_flip = tdvi_calloc((size_t)m->ne, sizeof *s->last_flip, "T1 refractory clock", err);
   s->cc = tdvi_calloc(2 * (size_t)m->nf, sizeof *s->cc, "cell vertices", err);
-  if (!s->backup_fields || !s->flatten_ws || !s->measure || !s->lbar || !s->last_flip || !s->cc)
+  /* One stage flips each edge a few times at most before the cap; the list
+     keeps the first flipped_cap flips. */
+  s->flipped_cap = m->ne;
+  s->flipped = tdvi_calloc((size_t)s->flipped_cap, sizeof *s->flipped, "flip list", err);
+  if (!s->backup_fields || !s->flatten_ws || !s->measure || !s->lbar || !s->last_flip || !s->cc ||
+      !s->flipped)
     return TDV_ENOMEM;
   for (e = 0; e < m->ne; e++) s->last_flip[e] = INT64_MIN;
   return TDV_OK;
@@ -154,6 +177,7 @@ void tdv_sim_free(tdv_sim *s) {
   free(s->lbar);
   free(s->last_flip);
   free(s->cc);
+  free(s->flipped);
   free(s);
 }
 
@@ -205,6 +229,8 @@ static tdv_status stage_failed(tdv_sim *s, const char *stage, tdv_status st, tdv
     err->code = st;
   }
   copy_state(s->mesh, s->fields, s->backup, s->backup_fields);
+  s->nflipped = 0;
+  enter_stage(s, TDV_STAGE_DONE);
   return st;
 }
 
@@ -215,10 +241,12 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
   tdv_status st;
   copy_state(s->backup, s->backup_fields, s->mesh, s->fields);
 
+  enter_stage(s, TDV_STAGE_TENSION);
   /* 1. Feedback on each triangle's own half-edge tensions (eq:tension-dyn). */
   st = tdv_tension_step(s->mesh, s->fields, &s->tension, err);
   if (st != TDV_OK) return stage_failed(s, "tension", st, err);
   /* 2. Flattening: positions fit the mean of the two half-edge targets. */
+  enter_stage(s, TDV_STAGE_FLATTEN);
   st = tdv_flatten_targets(s->mesh, s->fields, s->lbar, err);
   if (st == TDV_OK)
     st = tdv_flatten_solve(s->mesh, s->lbar, s->geo, &s->flatten, s->flatten_ws,
@@ -226,6 +254,7 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
   if (st == TDV_OK) st = check_orientation(s, err);
   if (st != TDV_OK) return stage_failed(s, "flatten", st, err);
   /* 3. Intrinsic tensions relax toward the geometric lengths. */
+  enter_stage(s, TDV_STAGE_RELAX);
   st = tdv_flatten_relax(s->mesh, s->fields, s->scene.relax, s->scene.dt, err);
   if (st != TDV_OK) return stage_failed(s, "relax", st, err);
   /* 4. The dual (cell vertices) depends on the positions alone: it is built
@@ -233,13 +262,17 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
         with the exact in-circle predicate, which is the sign of the Voronoi
         interface length (eq:Delaunay). */
   /* 5. T1s: most negative interface first, handover onto the new edge. */
-  st = tdv_t1_stage(s->mesh, s->fields, s->geo, &s->t1, s->step + 1, s->last_flip, NULL, 0, &t1,
-                    err);
+  enter_stage(s, TDV_STAGE_T1);
+  st = tdv_t1_stage(s->mesh, s->fields, s->geo, &s->t1, s->step + 1, s->last_flip, s->flipped,
+                    s->flipped_cap, &t1, err);
   if (st != TDV_OK) return stage_failed(s, "t1", st, err);
+  s->nflipped = t1.flips;
   /* 6. Gauge: the previous step's area, centre and orientation. */
+  enter_stage(s, TDV_STAGE_GAUGE);
   st = tdv_gauge_apply(s->mesh, s->backup->x, s->backup->y, &map, err);
   if (st != TDV_OK) return stage_failed(s, "gauge", st, err);
 
+  enter_stage(s, TDV_STAGE_DONE);
   s->step++;
   s->t1_total += t1.flips;
   s->t1_since_row += t1.flips;

@@ -60,6 +60,28 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err);
  *  counters (t1_rate, t1_refused). */
 tdv_status tdv_sim_measure(tdv_sim *s, tdv_sim_row *row, tdv_err *err);
 
+/** The stages of a step, in their order (PAPER: alg:tissue-sim). */
+typedef enum tdv_sim_stage {
+  TDV_STAGE_TENSION = 0,
+  TDV_STAGE_FLATTEN = 1,
+  TDV_STAGE_RELAX = 2,
+  TDV_STAGE_T1 = 3,
+  TDV_STAGE_GAUGE = 4,
+  TDV_STAGE_DONE = 5, /* the step is over (also after a failed stage) */
+  TDV_STAGE_COUNT = 6
+} tdv_sim_stage;
+
+/** Called at the start of every stage and once at the end of the step: lets
+ *  a benchmark time the stages without the library reading a clock. */
+typedef void (*tdv_sim_hook)(void *ctx, tdv_sim_stage stage);
+
+/** Install (or, with fn NULL, remove) the stage hook. */
+void tdv_sim_set_hook(tdv_sim *s, tdv_sim_hook fn, void *ctx);
+
+/** Edges flipped by the last step's T1 stage, in flip order: *n gets the
+ *  count.  Valid until the next step. */
+const tdv_idx *tdv_sim_last_flips(const tdv_sim *s, tdv_idx *n);
+
 /** Current state, read-only. */
 const tdv_mesh *tdv_sim_mesh(const tdv_sim *s);
 const tdv_fields *tdv_sim_fields(const tdv_sim *s);
