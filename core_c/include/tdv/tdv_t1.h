@@ -34,22 +34,29 @@ typedef struct tdv_handover {
 /** Exact (geo) in-circle sign of apex d of edge e's kite against the circle
  *  through the counter-clockwise face (a, b, c) of half-edge 2e: +1 d inside
  *  (Delaunay violated), 0 co-circular, -1 outside.  Precondition: e
- *  interior (checked: TDV_EINVAL). */
+ *  interior (checked: TDV_EINVAL; also for NULL arguments).  O(1). */
 tdv_status tdv_t1_incircle(const tdv_mesh *m, tdv_idx e, const tdv_geom *geo,
                            int *sign, tdv_err *err);
 
 /** Does the kite of interior edge e flip under the criterion?  threshold as
- *  above (>= 0, finite).  *flips = 1 or 0.  Boundary edge: TDV_EINVAL. */
+ *  above (>= 0, finite).  *flips = 1 or 0.  Boundary edge, bad threshold,
+ *  NULL argument: TDV_EINVAL.  TDV_ERANGE when the signed length needed
+ *  (always for threshold > 0; for threshold 0 only when the sign is +1) is
+ *  not finite.  O(1). */
 tdv_status tdv_t1_decide(const tdv_mesh *m, tdv_idx e, const tdv_geom *geo,
                          double threshold, int *flips, tdv_err *err);
 
 /** Handover tensions the new edge would get if e were flipped now (the mesh
- *  is not changed).  TDV_EINVAL for a boundary edge. */
+ *  is not changed).  TDV_EINVAL for a boundary edge, NULL arguments or
+ *  fields not sized 2 * ne; TDV_ERANGE (naming e) when a result is not
+ *  finite.  O(1). */
 tdv_status tdv_t1_handover(const tdv_mesh *m, const tdv_fields *f, tdv_idx e,
                            tdv_handover *out, tdv_err *err);
 
 /** Flip e (tdv_mesh_flip) and write the handover tensions onto both of its
- *  half-edges.  On failure mesh and fields are unchanged. */
+ *  half-edges; the four outer half-edges keep their values.  Returns the
+ *  codes of tdv_t1_handover and tdv_mesh_flip (TDV_ETOPO, TDV_EDEGEN for a
+ *  refused flip).  On failure mesh and fields are unchanged.  O(valence). */
 tdv_status tdv_t1_apply(tdv_mesh *m, tdv_fields *f, tdv_idx e,
                         const tdv_geom *geo, tdv_err *err);
 
@@ -80,7 +87,18 @@ typedef struct tdv_t1_report {
  *  flip (INT64_MIN: never) and is updated; it may be NULL when refractory is
  *  0.  flipped[cap] (may be NULL) receives the flipped edge ids in order.
  *  More than max_flips flips: TDV_ENOCONV naming the last edges flipped (a
- *  flip cycle), with the mesh valid but the stage unfinished. */
+ *  flip cycle), with the mesh valid but the stage unfinished.
+ *  With last_flip, an edge flipped in this stage (last_flip[e] = step)
+ *  waits at least until the next stage.  Without it no edge is refractory,
+ *  not even one flipped in this stage: with threshold > 0 a legal kite with 0 < l <= threshold then
+ *  flips back and forth until the cap.  flipped receives the first
+ *  flipped_cap ids (rep->flips counts all); rep may be NULL.  Other codes:
+ *  TDV_EINVAL (bad options, NULL mesh/geometry/options, refractory > 0
+ *  without last_flip, fields not sized 2 * ne, flipped NULL with cap > 0),
+ *  TDV_ERANGE (a non-finite length or handover, naming the edge),
+ *  TDV_ENOMEM; the mesh is valid after every failure, with the flips done
+ *  so far applied.  Cost: one O(ne) scan, then O(log k + valence) per
+ *  flip for k pending candidates. */
 tdv_status tdv_t1_stage(tdv_mesh *m, tdv_fields *f, const tdv_geom *geo,
                         const tdv_t1_opts *opt, int64_t step,
                         int64_t *last_flip /* [ne] */, tdv_idx *flipped,
