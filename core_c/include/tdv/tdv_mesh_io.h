@@ -1,0 +1,86 @@
+/*
+ * tdv_mesh_io.h -- the final.mesh snapshot: a plain-text file holding the
+ * tension triangulation, its cell tiling and the per-half-edge tensions,
+ * which `[initial] kind = file` loads back (DESIGN §6).
+ *
+ * Format version 1 (one record per line, fields separated by one blank,
+ * every double printed %.17g so it reads back to the same bits; the C
+ * locale, which the tdv program never changes):
+ *
+ *   # tdv mesh 1                           first line: the format version
+ *   # revision <git revision>              further '#' lines: comments on
+ *   # ...                                  units and conventions (below)
+ *   vertices NV
+ *   <id> <x> <y> <cx> <cy> <cell>          NV lines, id = 0 .. NV-1
+ *   faces NF
+ *   <id> <v0> <v1> <v2> <ccx> <ccy>        NF lines, id = 0 .. NF-1
+ *   half-edges NHE
+ *   <id> <orig> <dest> <face> <T> <Tp>     NHE = 2 NE lines, id = 0 .. NHE-1
+ *
+ * Conventions.  (x, y) is the tension-space position t_i of the cell's
+ * vertex, dimensionless (tensions have mean about 1).  cell = 1 for an
+ * interior vertex, whose (cx, cy) is the area centroid of its Voronoi cell;
+ * cell = 0 for a boundary vertex, which is not a cell, with (cx, cy) =
+ * (x, y).  Faces are counter-clockwise, v0 the origin of the face's first
+ * half-edge (face_he); (ccx, ccy) is the cell vertex of the face, the
+ * circumcentre of its tension triangle, in the same units.  Half-edges 2e
+ * and 2e+1 are twins; face is -1 on the boundary; T is the total intrinsic
+ * tension the face wants for the edge, Tp the passive part (active =
+ * T - Tp).
+ *
+ * Reading rebuilds the mesh from the faces in id order with
+ * tdv_mesh_alloc, so vertex and face ids (and each face's first
+ * half-edge) are those of the file, while edge ids become canonical
+ * (sorted by vertex pair, tdv_mesh.h).  The tensions are therefore
+ * matched by their (orig, dest) pair, not by id: a mesh whose edges were
+ * flipped reads back with other half-edge ids and the same tension on
+ * every directed edge, and from then on writes the same bytes.  The cell
+ * columns are checked (finite, flags matching the boundary) but not kept:
+ * they follow from the positions (tdv_voronoi.h).
+ */
+#ifndef TDV_MESH_IO_H
+#define TDV_MESH_IO_H
+
+#include <stdio.h>
+
+#include "tdv_fields.h"
+#include "tdv_mesh.h"
+#include "tdv_status.h"
+
+/** The version this build writes and reads ("# tdv mesh 1"). */
+#define TDV_MESH_IO_VERSION 1
+
+/** Write m, its tensions f and cell vertices cc[2 nf] (circumcentres,
+ *  tdv_voronoi_vertices) to fp in the format above, with revision (one
+ *  line, no newline in it) in the header; cell centroids come from
+ *  tdv_voronoi_cells.  Errors: TDV_EINVAL (NULL, f->nhe != 2 ne, a newline
+ *  in revision), TDV_ERANGE naming the first non-finite value (nothing
+ *  written then), TDV_ENOMEM, TDV_EIO (a write failed; fp holds a partial
+ *  file).  O(nv + ne). */
+tdv_status tdv_mesh_io_write(FILE *fp, const tdv_mesh *m, const tdv_fields *f,
+                             const double *cc /* [2nf] */,
+                             const char *revision, tdv_err *err);
+
+/** tdv_mesh_io_write to a new file at path (replaced if it exists).
+ *  TDV_EIO when it cannot be opened or closed; on failure the file may be
+ *  partly written. */
+tdv_status tdv_mesh_io_write_path(const char *path, const tdv_mesh *m,
+                                  const tdv_fields *f,
+                                  const double *cc /* [2nf] */,
+                                  const char *revision, tdv_err *err);
+
+/** Read the file at path into a new mesh *m and new tensions *f (free with
+ *  tdv_mesh_free and tdv_fields_free).  Strict: the first line must name
+ *  version 1; '#' lines only before the first section; the sections in
+ *  the order above with exactly the announced number of records and
+ *  nothing after them; ids in order; every number in full and finite;
+ *  the faces must form a disk (tdv_mesh_alloc); every half-edge of the
+ *  rebuilt mesh given once by (orig, dest), with its face; cell flags
+ *  matching the boundary.  Errors: TDV_EINVAL (NULL), TDV_EIO (cannot
+ *  open or read), TDV_EPARSE with the message "mesh_io <path>:<line>:
+ *  what is wrong", TDV_ENOMEM.  On failure *m and *f are NULL.
+ *  O(nv + ne log ne). */
+tdv_status tdv_mesh_io_read(const char *path, tdv_mesh **m, tdv_fields **f,
+                            tdv_err *err);
+
+#endif /* TDV_MESH_IO_H */
