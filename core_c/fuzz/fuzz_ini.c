@@ -1,8 +1,12 @@
 /*
- * fuzz_ini.c -- libFuzzer target for the strict INI loader (src/ini.c).
+ * fuzz_ini.c -- libFuzzer target for the input parsers: the strict INI
+ * loader (src/ini.c) with a schema of every key type and with the scene
+ * schema of `tdv run`, and kite files as `tdv kite` reads and validates
+ * them (src/kite.c).
  *
  * Each input, as a NUL-terminated string, is loaded against every schema of
- * the table below, and its first line is applied as a --set assignment.
+ * the table below, its first line is applied as a --set assignment, and it
+ * is parsed as a kite file.
  * Beyond "no crash, no sanitizer report" it checks the loader's contract:
  * the status is TDV_OK or TDV_EPARSE (TDV_ENOMEM tolerated) with a message,
  * recorded lines lie in the text, and an accepted struct written by
@@ -19,6 +23,8 @@
 #include <string.h>
 
 #include "tdv/tdv_ini.h"
+#include "tdv/tdv_kite.h"
+#include "tdv/tdv_scene.h"
 
 /* ---- a schema with every key type, flag and kind of section ---- */
 
@@ -80,8 +86,17 @@ typedef struct fuzz_target {
   void (*defaults)(void *);  /* valid defaults over a zeroed struct */
 } fuzz_target;
 
+/* The scene of `tdv run`, with its kind-dependent default resolved (the
+   unresolved sentinel is deliberately outside the key's range). */
+static void scene_defaults(void *p) {
+  tdv_scene *sc = p;
+  *sc = tdv_scene_default();
+  sc->noise = 0.1;
+}
+
 static const fuzz_target targets[] = {
     {&every_schema, sizeof(every), every_defaults},
+    {NULL, sizeof(tdv_scene), scene_defaults}, /* schema filled in below */
 };
 
 /* ---- properties ---- */
@@ -155,6 +170,24 @@ static void fuzz_set(const fuzz_target *t, const char *text) {
   free(line);
 }
 
+/* ---- kite files: parsed and validated as `tdv kite` does ---- */
+
+/* Plain-double orientation for the kite checks: the fuzzer exercises the
+   parser and the validation paths, not the exactness of the sign. */
+static int orient_double(const double a[2], const double b[2], const double c[2]) {
+  double det = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+  return (det > 0) - (det < 0);
+}
+
+static void fuzz_kite(const char *text) {
+  tdv_geom geo;
+  tdv_kite k;
+  tdv_err err = {0};
+  memset(&geo, 0, sizeof geo);
+  geo.orient2d = orient_double;
+  check_status(tdv_kite_parse(text, "fuzz", &geo, &k, &err), &err);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
@@ -165,9 +198,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   text[size] = '\0';
   for (size_t i = 0; i < size && text[i]; i++) nlines += text[i] == '\n';
   for (size_t i = 0; i < sizeof targets / sizeof targets[0]; i++) {
-    fuzz_one(&targets[i], text, nlines);
-    fuzz_set(&targets[i], text);
+    fuzz_target t = targets[i];
+    if (!t.schema) t.schema = tdv_scene_schema();
+    fuzz_one(&t, text, nlines);
+    fuzz_set(&t, text);
   }
+  fuzz_kite(text);
   free(text);
   return 0;
 }

@@ -4,7 +4,14 @@
 # parser adds that parser's sources here.
 set(TDV_FUZZ_CORE_SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/../src/ini.c
-    ${CMAKE_CURRENT_LIST_DIR}/../src/status.c)
+    ${CMAKE_CURRENT_LIST_DIR}/../src/status.c
+    ${CMAKE_CURRENT_LIST_DIR}/../src/scene.c
+    ${CMAKE_CURRENT_LIST_DIR}/../src/kite.c
+    ${CMAKE_CURRENT_LIST_DIR}/../src/t1.c
+    ${CMAKE_CURRENT_LIST_DIR}/../src/mesh.c
+    ${CMAKE_CURRENT_LIST_DIR}/../src/mesh_check.c
+    ${CMAKE_CURRENT_LIST_DIR}/../src/fields.c
+    ${CMAKE_CURRENT_LIST_DIR}/../src/voronoi.c)
 set(TDV_FUZZ_HARNESS ${CMAKE_CURRENT_LIST_DIR}/fuzz_ini.c)
 set(TDV_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -g -O1)
 set(TDV_FUZZ_INCLUDES ${CMAKE_CURRENT_LIST_DIR}/../include ${CMAKE_CURRENT_LIST_DIR}/../src)

@@ -153,21 +153,38 @@ static tdv_status validate(const tdv_kite *k, const tdv_geom *geo,
   return st != TDV_OK ? st : validate_shape(k, geo, o, err);
 }
 
-tdv_status tdv_kite_load(const char *path, const tdv_geom *geo, tdv_kite *k,
-                         tdv_err *err) {
-  int lines[NKEYS], given[5];
+/* The shared tail of loading: defaults for the tensions not given, then
+ * the checks that name name:line. */
+static tdv_status load_with(tdv_status st, const char *name, const tdv_geom *geo, tdv_kite *k,
+                            int *lines, tdv_err *err) {
+  int given[5];
   origin o;
-  tdv_status st;
-  if (!path || !geo || !geo->orient2d || !k)
-    return TDV_FAIL(err, TDV_EINVAL, "kite: NULL path, geometry or kite");
-  memset(k, 0, sizeof *k);
-  st = tdv_ini_load_file(path, &kite_schema, k, lines, err);
   if (st != TDV_OK) return st;
   for (int i = 0; i < 5; i++) given[i] = lines[KEY_AB + i] != 0;
   tdv_kite_default_tensions(k, given);
-  o.path = path;
+  o.path = name;
   o.lines = lines;
   return validate(k, geo, &o, err);
+}
+
+tdv_status tdv_kite_load(const char *path, const tdv_geom *geo, tdv_kite *k,
+                         tdv_err *err) {
+  int lines[NKEYS];
+  if (!path || !geo || !geo->orient2d || !k)
+    return TDV_FAIL(err, TDV_EINVAL, "kite: NULL path, geometry or kite");
+  memset(k, 0, sizeof *k);
+  return load_with(tdv_ini_load_file(path, &kite_schema, k, lines, err), path, geo, k, lines,
+                   err);
+}
+
+tdv_status tdv_kite_parse(const char *text, const char *name, const tdv_geom *geo,
+                          tdv_kite *k, tdv_err *err) {
+  int lines[NKEYS];
+  if (!text || !name || !geo || !geo->orient2d || !k)
+    return TDV_FAIL(err, TDV_EINVAL, "kite: NULL text, name, geometry or kite");
+  memset(k, 0, sizeof *k);
+  return load_with(tdv_ini_load_string(text, name, &kite_schema, k, lines, err), name, geo, k,
+                   lines, err);
 }
 
 /* ---- evaluation --------------------------------------------------------- */

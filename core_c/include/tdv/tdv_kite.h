@@ -45,6 +45,11 @@ typedef struct tdv_kite {
 tdv_status tdv_kite_load(const char *path, const tdv_geom *geo, tdv_kite *k,
                          tdv_err *err);
 
+/** The same from the NUL-terminated text of a kite file; name labels the
+ *  messages ("name:line: ...").  Used by the fuzz harness. */
+tdv_status tdv_kite_parse(const char *text, const char *name, const tdv_geom *geo,
+                          tdv_kite *k, tdv_err *err);
+
 /** Set the tensions of *k not given in a file to their defaults (total =
  *  length, passive 0): for kites built in code.  given[5] says, per edge in
  *  the order ab bc ca ad db, whether the tension was set; NULL: none was. */
