@@ -18,18 +18,23 @@ target_link_libraries(tdv_geom_cgal PUBLIC tdv_core PRIVATE tdvcg)
 add_library(tdv_oracle STATIC app/oracle_gmp.c)
 target_include_directories(tdv_oracle PUBLIC app)
 target_compile_options(tdv_oracle PRIVATE ${TDV_WARNINGS})
-target_link_libraries(tdv_oracle PUBLIC gmp)
+target_link_libraries(tdv_oracle PUBLIC gmp m)
 
-# The command-line program: app/tdv.c dispatches to app/cmd_<name>.c; the
-# benchmarks of `tdv bench` are app/bench_*.c.  tdv.c is the only caller of exit().
-file(GLOB TDV_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/cmd_*.c
-     ${CMAKE_CURRENT_SOURCE_DIR}/app/bench_*.c)
+# The benchmarks of `tdv bench`, app/bench_*.c: a library, so that a test can
+# run them (quick) without the program.  They time the geometry table against
+# the oracle.
+file(GLOB TDV_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/bench_*.c)
+add_library(tdv_bench STATIC ${TDV_BENCH_SOURCES})
+target_include_directories(tdv_bench PUBLIC app)
+target_compile_options(tdv_bench PRIVATE ${TDV_WARNINGS})
+target_link_libraries(tdv_bench PUBLIC tdv_geom_cgal tdv_oracle tdv_core)
+
+# The command-line program: app/tdv.c dispatches to app/cmd_<name>.c.  tdv.c
+# is the only caller of exit().
+file(GLOB TDV_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/cmd_*.c)
 add_executable(tdv app/tdv.c ${TDV_APP_SOURCES})
 target_include_directories(tdv PRIVATE app)
 target_compile_options(tdv PRIVATE ${TDV_WARNINGS})
-target_link_libraries(tdv PRIVATE tdv_geom_cgal tdv_core)
+target_link_libraries(tdv PRIVATE tdv_bench tdv_geom_cgal tdv_oracle tdv_core)
 set_target_properties(tdv PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-if(TDV_FUZZ)
-  add_subdirectory(fuzz)
-endif()

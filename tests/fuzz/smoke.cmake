@@ -9,6 +9,6 @@ string(REPLACE ";" "|" tdv_inih_libs "${INIH_LINK_LIBRARIES}")
 add_test(NAME "fuzz: ini smoke"
          COMMAND ${CMAKE_COMMAND} -DCLANG=${TDV_CLANG} -DOUT=${CMAKE_BINARY_DIR}/fuzz_smoke
                  -DSECONDS=${TDV_FUZZ_SMOKE_SECONDS} -DINIH_LIBS=${tdv_inih_libs}
-                 -P ${CMAKE_SOURCE_DIR}/core_c/fuzz/smoke_run.cmake)
+                 -P ${CMAKE_SOURCE_DIR}/tests/fuzz/smoke_run.cmake)
 set_tests_properties("fuzz: ini smoke" PROPERTIES TIMEOUT 180
                      SKIP_REGULAR_EXPRESSION "fuzz smoke skipped")

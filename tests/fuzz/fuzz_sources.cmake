@@ -1,0 +1,17 @@
+# Shared by the fuzz preset (fuzz/CMakeLists.txt) and the smoke run of the
+# test command (smoke.cmake, smoke_run.cmake): the core sources each harness
+# needs and the flags every fuzz build uses.  A harness fuzzing another
+# parser adds that parser's sources here.
+set(TDV_FUZZ_CORE_SOURCES
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/ini.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/status.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/scene.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/kite.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/t1.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/mesh.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/mesh_check.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/fields.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/voronoi.c)
+set(TDV_FUZZ_HARNESS ${CMAKE_CURRENT_LIST_DIR}/fuzz_ini.c)
+set(TDV_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -g -O1)
+set(TDV_FUZZ_INCLUDES ${CMAKE_CURRENT_LIST_DIR}/../../core_c/include ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src)
