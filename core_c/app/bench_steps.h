@@ -1,0 +1,16 @@
+/*
+ * bench_steps.h -- the time-step benchmark of `tdv bench`.
+ */
+#ifndef TDV_BENCH_STEPS_H
+#define TDV_BENCH_STEPS_H
+
+/** Write outdir/steps.csv (columns mode, cells, steps, cell_steps_per_s,
+ *  ms_per_step, the ms of each stage, t1_total, final q, N, elongation) for
+ *  lattices of about 10^3, 1.6 10^3, 10^4 and 10^5 cells (quick: the first
+ *  three, fewer steps), plus the default scene with exact and naive
+ *  predicates, and outdir/divergence.csv (first step whose T1 sequence
+ *  differs between them, final q, N, elongation of each).  Returns 0, or 1
+ *  after printing what failed. */
+int tdv_bench_steps(const char *outdir, int quick);
+
+#endif /* TDV_BENCH_STEPS_H */

@@ -1,0 +1,216 @@
+// `tdv run` end to end: reproducibility, the exact Delaunay criterion after
+// every T1 stage, the unperturbed fixed point, the self-limiting flow of a
+// sheared lattice, failures that keep the last good state, and bad input.
+// The binary is the one built with the tests (TDV_BINARY).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+extern "C" {
+#include "tdv/tdv_ltc.h"
+#include "tdv/tdv_scene.h"
+#include "tdv/tdv_sim.h"
+}
+#include "mesh_fixtures.h"
+
+namespace {
+
+std::string slurp(const std::string &path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string scratch(const std::string &name) {
+  return std::string("/tmp/tdv_test_run_") + name;
+}
+
+// A small scene written to a file; extra lines are appended (later keys of
+// a section must not repeat: callers only add new sections).
+std::string write_scene(const std::string &name, const std::string &run_extra,
+                        const std::string &initial, const std::string &extra = "") {
+  std::string path = scratch(name + ".ini");
+  std::ofstream f(path);
+  f << "[run]\nseed = 3\ndt = 0.005\n" << run_extra << "\n[initial]\n" << initial
+    << "\n[output]\npictures = 0\n"
+    << extra;
+  return path;
+}
+
+struct run_result {
+  int status;
+  std::string out, err;
+};
+
+run_result run_tdv(const std::string &args, const std::string &tag) {
+  std::string out = scratch(tag + ".stdout"), err = scratch(tag + ".stderr");
+  std::string cmd = std::string(TDV_BINARY) + " " + args + " >" + out + " 2>" + err;
+  int rc = std::system(cmd.c_str());
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
+}
+
+// series.csv as columns by name.
+std::map<std::string, std::vector<double>> read_series(const std::string &path) {
+  std::ifstream in(path);
+  std::string line, cell;
+  std::vector<std::string> names;
+  std::map<std::string, std::vector<double>> cols;
+  std::getline(in, line);
+  std::stringstream hs(line);
+  while (std::getline(hs, cell, ',')) names.push_back(cell);
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    for (size_t k = 0; std::getline(ls, cell, ','); k++) cols[names.at(k)].push_back(std::stod(cell));
+  }
+  return cols;
+}
+
+struct sim_free {
+  void operator()(tdv_sim *s) const { tdv_sim_free(s); }
+};
+
+tdv_scene small_scene(int kind) {
+  tdv_scene sc = tdv_scene_default();
+  sc.seed = 5;
+  sc.initial_kind = kind;
+  sc.nx = 16;
+  sc.ny = 12;
+  sc.shear = 0.3;
+  sc.pictures = 0;
+  tdv_err err{};
+  REQUIRE(tdv_scene_finish(&sc, &err) == TDV_OK);
+  return sc;
+}
+
+} // namespace
+
+TEST_CASE("same scene and seed give byte-identical outputs; another seed does not", "[regress][run]") {
+  std::string scene = write_scene("repro", "duration = 0.25\noutput_every = 5",
+                                  "kind = lattice\nnx = 14\nny = 10\nshear = 0.3");
+  for (const char *tag : {"a", "b"}) {
+    run_result r = run_tdv("run " + scene + " --out " + scratch(std::string("repro_") + tag), tag);
+    REQUIRE(r.status == 0);
+  }
+  run_result r = run_tdv("run " + scene + " --set run.seed=4 --out " + scratch("repro_c"), "c");
+  REQUIRE(r.status == 0);
+  for (const char *file : {"/series.csv", "/final.mesh"}) {
+    std::string a = slurp(scratch("repro_a") + file), b = slurp(scratch("repro_b") + file),
+                c = slurp(scratch("repro_c") + file);
+    REQUIRE(a.size() > 1000);
+    CHECK(a == b);
+    CHECK(a != c);
+  }
+}
+
+TEST_CASE("with threshold 0 no interior edge violates Delaunay after any T1 stage", "[regress][run]") {
+  // bowties counts strictly positive exact in-circle signs (tdv_measure.h):
+  // after each stage with the exact criterion every violation has flipped,
+  // unless the mesh refused it (none do on these patches: t1_refused = 0).
+  tdv_geom geo = tdvt::exact_geom();
+  for (int kind : {TDV_INITIAL_LATTICE, TDV_INITIAL_HARD_DISKS}) {
+    tdv_scene sc = small_scene(kind);
+    tdv_err err{};
+    std::unique_ptr<tdv_sim, sim_free> sim(tdv_sim_alloc(&sc, &geo, &err));
+    REQUIRE(sim);
+    tdv_sim_row row;
+    REQUIRE(tdv_sim_measure(sim.get(), &row, &err) == TDV_OK);
+    long flips = 0;
+    for (int k = 0; k < 150; k++) {
+      REQUIRE(tdv_sim_step(sim.get(), &err) == TDV_OK);
+      REQUIRE(tdv_sim_measure(sim.get(), &row, &err) == TDV_OK);
+      REQUIRE(row.bowties == 0);
+      REQUIRE(row.t1_refused == 0);
+      flips = row.t1_total;
+    }
+    CHECK(flips > 20); // the check is not vacuous: T1s happened
+  }
+}
+
+TEST_CASE("an unperturbed, unsheared lattice is a fixed point", "[regress][run]") {
+  // All tensions equal: every g_i is equal, the mean-subtracted increment is
+  // exactly 0, targets stay compatible and the flattening has nothing to do;
+  // every triangle stays equilateral (q = 0) and no kite is past Delaunay.
+  tdv_geom geo = tdvt::exact_geom();
+  tdv_scene sc = small_scene(TDV_INITIAL_LATTICE);
+  sc.noise = 0;
+  sc.shear = 0;
+  tdv_err err{};
+  std::unique_ptr<tdv_sim, sim_free> sim(tdv_sim_alloc(&sc, &geo, &err));
+  REQUIRE(sim);
+  tdv_sim_row row;
+  for (int k = 0; k < 200; k++) REQUIRE(tdv_sim_step(sim.get(), &err) == TDV_OK);
+  REQUIRE(tdv_sim_measure(sim.get(), &row, &err) == TDV_OK);
+  CHECK(row.t1_total == 0);
+  CHECK(row.q < 1e-12);
+  const tdv_mesh *m = tdv_sim_mesh(sim.get());
+  const tdv_ltc *ltc = tdv_sim_ltc(sim.get());
+  double qmax = 0;
+  for (tdv_idx f = 0; f < m->nf; f++) qmax = std::max(qmax, ltc[f].q);
+  CHECK(qmax < 1e-12);
+}
+
+TEST_CASE("a sheared lattice flows by T1s until its nematic order is spent", "[regress][run]") {
+  // The paper's self-limiting active plastic flow (sec:coarse_graining,
+  // eq:N_dot, eq:total-CE): T1s degrade N, the strain they make is
+  // proportional to N, so elongation grows while N is large and stops.
+  // Margins from runs of this scene (seeds 1, 2): N(1 tau)/N(0) = 0.13, 0.08;
+  // elongation(1 tau) = 1.40, 1.38; after 1.25 tau the elongation never
+  // exceeds its value at 1.25 tau by more than 0.002 (it slowly relaxes).
+  for (int seed : {1, 2}) {
+    std::string scene = write_scene("flow", "duration = 2.5\noutput_every = 50",
+                                    "kind = lattice\nnx = 30\nny = 20\nshear = 0.3");
+    std::string out = scratch("flow_" + std::to_string(seed));
+    REQUIRE(run_tdv("run " + scene + " --set run.seed=" + std::to_string(seed) + " --out " + out,
+                    "flow").status == 0);
+    auto s = read_series(out + "/series.csv");
+    const auto &t = s.at("t"), &N = s.at("N"), &el = s.at("elongation"), &t1 = s.at("t1_total");
+    REQUIRE(t.size() == 11); // t = 0, 0.25, ..., 2.5
+    CHECK(N[4] < 0.25 * N[0]);          // t = 1: nematic order mostly spent
+    CHECK(t1[4] > 300);                 // by T1s
+    CHECK(el[4] > 1.25);                // which elongated the patch
+    double late_max = 0;
+    for (size_t k = 5; k < t.size(); k++) late_max = std::max(late_max, el[k]);
+    CHECK(late_max < el[5] + 0.03);     // and then the flow stalls
+  }
+}
+
+TEST_CASE("a failing step exits 1 naming the step and keeps the last good state", "[regress][run]") {
+  // One Gauss-Newton iteration cannot reach gtol = 1e-15 on a sheared patch.
+  std::string scene = write_scene("fail", "duration = 0.05", "kind = lattice\nnx = 10\nny = 8",
+                                  "[flatten]\nmax_iter = 1\ngtol = 1e-15\n");
+  std::string out = scratch("fail_out");
+  std::remove((out + "/final.mesh").c_str());
+  run_result r = run_tdv("run " + scene + " --out " + out, "fail");
+  CHECK(r.status == 1);
+  CHECK(r.err.find("step 1 flatten") != std::string::npos);
+  std::string mesh = slurp(out + "/final.mesh");
+  REQUIRE(mesh.rfind("# tdv mesh", 0) == 0);
+
+  // The last good state is a valid start: kind = file continues from it.
+  std::string cont = write_scene("cont", "duration = 0.05",
+                                 "kind = file\nfile = " + out + "/final.mesh");
+  r = run_tdv("run " + cont + " --out " + scratch("cont_out"), "cont");
+  CHECK(r.status == 0);
+}
+
+TEST_CASE("bad scene input exits 2 naming file, line and key", "[regress][run]") {
+  std::string scene = write_scene("bad", "duration = 0.05\ntau_T = 3", "kind = lattice");
+  run_result r = run_tdv("run " + scene + " --out " + scratch("bad_out"), "bad");
+  CHECK(r.status == 2);
+  CHECK(r.err.find(scene + ":5:") != std::string::npos);
+  CHECK(r.err.find("tau_T") != std::string::npos);
+  r = run_tdv("run " + scene + " --set run.dt=nan", "bad2");
+  CHECK(r.status == 2);
+  r = run_tdv("check " + write_scene("noseed_ok", "duration = 1", "kind = hard_disks"), "check");
+  CHECK(r.status == 0);
+  CHECK(r.out.find("kind = hard_disks") != std::string::npos);
+  CHECK(r.out.find("noise = 0.074999999999999997") != std::string::npos); // the kind's default
+}
