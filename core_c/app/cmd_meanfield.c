@@ -1,8 +1,412 @@
-/* cmd_meanfield.c -- placeholder until `tdv meanfield` is built. */
+/*
+ * cmd_meanfield.c -- `tdv meanfield SCENE [--out DIR] [--set S.K=V]...
+ * [--from-run RUNDIR]`: the mean-field model of a scene (the ODEs, or the
+ * stochastic ensemble when [ensemble] is present).  Writes DIR/scene.ini
+ * (resolved), DIR/series.csv (plain CSV: first line the column names,
+ * %.17g, C locale), DIR/series.meta (units and meaning of every column,
+ * reference steady states) and, with [isogonal], DIR/isogonal.csv.
+ *
+ * --from-run RUNDIR reads RUNDIR/series.csv of `tdv run` (columns found by
+ * name: t, q, N required; aspect_ratio, t1_rate, theta optional), starts
+ * the model from the first row's q, N (and theta), evaluates it at the run's
+ * own times and writes the measured columns beside the prediction
+ * (q_measured, ...), row for row: the theory-versus-simulation comparison
+ * in one file.
+ * Bad input (scene or run series) exits 2 naming file:line.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
 #include "app.h"
+#include "tdv/tdv_meanfield.h"
+#include "tdv/tdv_version.h"
+
+#define PATH_CAP 1200
+#define LINE_CAP 65536 /* longest line accepted in a run's series.csv */
+
+/* Measured columns taken from a run, by header name; the first three are
+   required. */
+enum { RUN_T = 0, RUN_Q, RUN_N, RUN_ASPECT, RUN_RATE, RUN_THETA, RUN_COLS };
+static const char *const run_names[RUN_COLS] = {"t", "q", "N", "aspect_ratio", "t1_rate", "theta"};
+static const char *const run_out_names[RUN_COLS] = {
+    NULL, "q_measured", "N_measured", "aspect_ratio_measured", "gamma_measured", "theta_measured"};
+
+typedef struct run_series {
+  char path[PATH_CAP];
+  int col[RUN_COLS];   /* column index in the run's file, -1 absent */
+  double *v[RUN_COLS]; /* [n] values per measured column */
+  tdv_idx n, cap;
+  int first_line; /* line of the first data row (messages) */
+} run_series;
+
+static void run_series_free(run_series *r) {
+  int j;
+  for (j = 0; j < RUN_COLS; j++) free(r->v[j]);
+}
+
+static void trim(char *s) {
+  size_t n = strlen(s);
+  while (n > 0 && (s[n - 1] == '\n' || s[n - 1] == '\r' || s[n - 1] == ' ')) s[--n] = '\0';
+}
+
+/* The header: comma-separated names; find the measured columns. */
+static tdv_status parse_header(run_series *r, char *line, int lineno, tdv_err *err) {
+  char *tok = line;
+  int j, k = 0;
+  for (j = 0; j < RUN_COLS; j++) r->col[j] = -1;
+  while (tok) {
+    char *next = strchr(tok, ',');
+    if (next) *next++ = '\0';
+    while (*tok == ' ') tok++;
+    trim(tok);
+    for (j = 0; j < RUN_COLS; j++)
+      if (r->col[j] < 0 && !strcmp(tok, run_names[j])) r->col[j] = k;
+    tok = next;
+    k++;
+  }
+  for (j = 0; j < RUN_ASPECT; j++)
+    if (r->col[j] < 0) {
+      snprintf(err->msg, sizeof err->msg, "%.200s:%d: no column '%s' in the header", r->path,
+               lineno, run_names[j]);
+      return TDV_EPARSE;
+    }
+  return TDV_OK;
+}
+
+static tdv_status push_value(run_series *r, int j, double x, tdv_err *err) {
+  if (r->n == r->cap) {
+    int m;
+    tdv_idx cap = r->cap ? 2 * r->cap : 256;
+    for (m = 0; m < RUN_COLS; m++) {
+      double *p = realloc(r->v[m], (size_t)cap * sizeof *p);
+      if (!p) {
+        snprintf(err->msg, sizeof err->msg, "out of memory reading %.200s", r->path);
+        return TDV_ENOMEM;
+      }
+      r->v[m] = p;
+    }
+    r->cap = cap;
+  }
+  r->v[j][r->n] = x;
+  return TDV_OK;
+}
+
+/* One data row: the measured columns must be finite numbers, t increasing. */
+static tdv_status parse_row(run_series *r, char *line, int lineno, tdv_err *err) {
+  char *tok = line;
+  int j, k = 0, seen[RUN_COLS] = {0};
+  tdv_status s = TDV_OK;
+  while (tok && s == TDV_OK) {
+    char *next = strchr(tok, ','), *end;
+    if (next) *next++ = '\0';
+    for (j = 0; j < RUN_COLS; j++) {
+      double x;
+      if (r->col[j] != k) continue;
+      x = strtod(tok, &end);
+      while (*end == ' ' || *end == '\r' || *end == '\n') end++;
+      if (end == tok || *end != '\0' || !isfinite(x)) {
+        snprintf(err->msg, sizeof err->msg, "%.200s:%d: column '%s' is not a finite number",
+                 r->path, lineno, run_names[j]);
+        return TDV_EPARSE;
+      }
+      s = push_value(r, j, x, err);
+      seen[j] = 1;
+    }
+    tok = next;
+    k++;
+  }
+  for (j = 0; s == TDV_OK && j < RUN_COLS; j++)
+    if (r->col[j] >= 0 && !seen[j]) {
+      snprintf(err->msg, sizeof err->msg, "%.200s:%d: row too short for column '%s'", r->path,
+               lineno, run_names[j]);
+      return TDV_EPARSE;
+    }
+  if (s == TDV_OK && r->n > 0 && !(r->v[RUN_T][r->n] > r->v[RUN_T][r->n - 1])) {
+    snprintf(err->msg, sizeof err->msg, "%.200s:%d: t = %g does not increase", r->path, lineno,
+             r->v[RUN_T][r->n]);
+    return TDV_EPARSE;
+  }
+  if (s == TDV_OK) r->n++;
+  return s;
+}
+
+/* RUNDIR/series.csv: lines starting with '#' and blank lines are skipped. */
+static tdv_status read_run(const char *rundir, run_series *r, tdv_err *err) {
+  char *line = malloc(LINE_CAP);
+  FILE *f;
+  int lineno = 0, have_header = 0;
+  tdv_status s = TDV_OK;
+  snprintf(r->path, sizeof r->path, "%s/series.csv", rundir);
+  if (!line) return TDV_ENOMEM;
+  f = fopen(r->path, "r");
+  if (!f) {
+    free(line);
+    snprintf(err->msg, sizeof err->msg, "%.200s: cannot open", r->path);
+    return TDV_EIO;
+  }
+  while (s == TDV_OK && fgets(line, LINE_CAP, f)) {
+    lineno++;
+    if (!strchr(line, '\n') && !feof(f)) {
+      snprintf(err->msg, sizeof err->msg, "%.200s:%d: line longer than %d bytes", r->path, lineno,
+               LINE_CAP);
+      s = TDV_EPARSE;
+    } else if (line[0] == '#' || line[strspn(line, " \r\n")] == '\0') {
+      continue;
+    } else if (!have_header) {
+      s = parse_header(r, line, lineno, err);
+      have_header = 1;
+    } else {
+      if (r->n == 0) r->first_line = lineno;
+      s = parse_row(r, line, lineno, err);
+    }
+  }
+  fclose(f);
+  free(line);
+  if (s == TDV_OK && r->n < 2) {
+    snprintf(err->msg, sizeof err->msg, "%.200s: %s", r->path,
+             have_header ? "fewer than 2 data rows" : "no header line");
+    s = TDV_EPARSE;
+  }
+  return s;
+}
+
+/* Start the scene from the run's first row and take its time grid. */
+static tdv_status adopt_run(tdv_meanfield_scene *sc, const run_series *r, tdv_err *err) {
+  tdv_err cerr = {0};
+  tdv_status s;
+  sc->q_init = r->v[RUN_Q][0];
+  sc->N_init = r->v[RUN_N][0];
+  if (r->col[RUN_THETA] >= 0) sc->N_angle = r->v[RUN_THETA][0];
+  sc->duration = r->v[RUN_T][r->n - 1] - r->v[RUN_T][0];
+  sc->output_dt = sc->duration / (double)(r->n - 1);
+  s = tdv_meanfield_scene_check(sc, &cerr);
+  if (s != TDV_OK)
+    snprintf(err->msg, sizeof err->msg, "%.80s:%d: first row q = %g, N = %g: %.100s", r->path,
+             r->first_line, sc->q_init, sc->N_init, cerr.msg);
+  return s;
+}
+
+/* ---- outputs ---- */
+
+static FILE *open_out(const char *dir, const char *name, char *path, tdv_err *err) {
+  FILE *f;
+  snprintf(path, PATH_CAP, "%s/%s", dir, name);
+  f = fopen(path, "w");
+  if (!f) snprintf(err->msg, sizeof err->msg, "cannot write %.200s", path);
+  return f;
+}
+
+static tdv_status close_out(FILE *f, const char *path, tdv_status s, tdv_err *err) {
+  if ((ferror(f) | fclose(f)) != 0 && s == TDV_OK) {
+    snprintf(err->msg, sizeof err->msg, "cannot write %.200s", path);
+    return TDV_EIO;
+  }
+  return s;
+}
+
+static tdv_status write_scene(const char *dir, const tdv_meanfield_scene *sc, const char *from_run,
+                              tdv_err *err) {
+  char path[PATH_CAP];
+  FILE *f = open_out(dir, "scene.ini", path, err);
+  tdv_status s;
+  if (!f) return TDV_EIO;
+  fprintf(f,
+          "; resolved scene of `tdv meanfield %s`, tdv %s\n"
+          "; units: time tau, rates 1/tau, angles radians\n",
+          sc->path, tdv_revision());
+  if (from_run)
+    fprintf(f,
+            "; q_init, N_init from the first row of %s/series.csv; output times are "
+            "that run's\n",
+            from_run);
+  s = tdv_meanfield_scene_write(f, sc, err);
+  return close_out(f, path, s, err);
+}
+
+static tdv_status write_series(const char *dir, const tdv_meanfield_scene *sc,
+                               const tdv_meanfield_row *rows, tdv_idx n, const run_series *run,
+                               tdv_err *err) {
+  char path[PATH_CAP];
+  FILE *f = open_out(dir, "series.csv", path, err);
+  tdv_idx k;
+  int j;
+  if (!f) return TDV_EIO;
+  fputs("t,q,N,aspect_ratio,gamma,theta,strain,strain_angle", f);
+  if (!sc->has_ensemble) fputs(",lambda", f);
+  for (j = RUN_Q; run && j < RUN_COLS; j++)
+    if (run->col[j] >= 0) fprintf(f, ",%s", run_out_names[j]);
+  fputc('\n', f);
+  for (k = 0; k < n; k++) {
+    const tdv_meanfield_row *r = &rows[k];
+    fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", r->t, r->q, r->N, r->aspect_ratio,
+            r->gamma, r->theta, r->strain, r->strain_angle);
+    if (!sc->has_ensemble) fprintf(f, ",%.17g", r->lambda);
+    for (j = RUN_Q; run && j < RUN_COLS; j++)
+      if (run->col[j] >= 0) fprintf(f, ",%.17g", run->v[j][k]);
+    fputc('\n', f);
+  }
+  return close_out(f, path, TDV_OK, err);
+}
+
+/* Reference numbers of the scene's closure, for series.meta. */
+static tdv_status write_reference(FILE *f, const tdv_meanfield_scene *sc, tdv_err *err) {
+  tdv_meanfield_rate *rate = tdv_meanfield_rate_alloc(sc->q0, sc->threshold, sc->flux, err);
+  tdv_meanfield_steady st;
+  double aspect, N_star = 0.0, rate_scale = sc->c_q / sc->tau;
+  tdv_status s;
+  if (!rate) return err->code;
+  s = tdv_meanfield_rate_steady(rate, &st, err);
+  if (s == TDV_OK) s = tdv_meanfield_total_aspect(sc, sc->N_init, &aspect, err);
+  if (s == TDV_OK && sc->has_source) s = tdv_meanfield_weak_source(sc, &N_star, err);
+  if (s == TDV_OK) {
+    fprintf(f, "\n[reference]\n");
+    fprintf(f, "mean_q_t1 = %.17g ; mean T1 threshold, upper end of the legal region\n",
+            tdv_meanfield_rate_qbar_t1(rate));
+    fprintf(f, "q_fixed_point = %.17g ; fixed point of eq:q_dot with the max-ent rate\n",
+            st.fixed.qbar);
+    fprintf(f, "gamma_fixed_point = %.17g ; its T1 rate, 1/tau\n", st.fixed.gamma * rate_scale);
+    fprintf(f,
+            "q_paper = %.17g ; app:steady_state formula (mean q_T1 - q0) / log(mean q_T1 / q0)\n",
+            st.q_paper);
+    fprintf(f, "q_renewal = %.17g ; exact stationary mean of the ensemble\n", st.q_renewal);
+    fprintf(f, "gamma_renewal = %.17g ; its T1 rate, 1/tau\n", st.gamma_renewal * rate_scale);
+    fprintf(f, "total_aspect_ratio = %.17g ; eq:total-CE from N_init (no source, no feedback)\n",
+            aspect);
+    if (sc->has_source)
+      fprintf(f, "N_star_weak_source = %.17g ; N_S / (2 k qbar* tau gamma*), leading order\n",
+              N_star);
+  }
+  tdv_meanfield_rate_free(rate);
+  return s;
+}
+
+static tdv_status write_meta(const char *dir, const tdv_meanfield_scene *sc, tdv_idx n,
+                             const run_series *run, tdv_err *err) {
+  char path[PATH_CAP];
+  FILE *f = open_out(dir, "series.meta", path, err);
+  tdv_status s;
+  if (!f) return TDV_EIO;
+  fprintf(f, "; what %s/series.csv holds: one row per output time\n[series]\n", dir);
+  fprintf(f, "revision = %s\nmode = %s\nrows = %d\n", tdv_revision(),
+          sc->has_ensemble ? "ensemble" : "ode", (int)n);
+  if (run) fprintf(f, "from_run = %s\n", run->path);
+  fputs(
+      "\n[columns]\n"
+      "t = time, tau\n"
+      "q = mean anisotropy qbar (eq:q_dot)\n"
+      "N = nematic order |Nbar|, unweighted (eq:N_dot, eq:n_dot_biased)\n"
+      "aspect_ratio = eigenvalue ratio of the T1 strain U = exp(L), exp(2 strain) (eq:U_dot)\n",
+      f);
+  fputs(sc->has_ensemble
+            ? "gamma = T1s per triangle per tau in the interval ending at t (row 0: the "
+              "max-ent rate of the initial law)\n"
+            : "gamma = T1 rate per triangle, 1/tau, max-ent closure (eq:gamma_flux_integral)\n",
+        f);
+  fputs(
+      "theta = axis of Nbar, radians in [0, pi)\n"
+      "strain = |L|, magnitude of the traceless log-strain tensor\n"
+      "strain_angle = extension axis of L, radians in [0, pi)\n",
+      f);
+  if (!sc->has_ensemble) fputs("lambda = max-ent Lagrange multiplier (eq:max_ent_P)\n", f);
+  if (run)
+    fputs(
+        "*_measured = the run's column of the same row (q, N, aspect_ratio, theta; "
+        "t1_rate as gamma)\n",
+        f);
+  if (sc->has_isogonal && !sc->has_ensemble)
+    fputs("; [isogonal] does not enter the ODE: its steady state is in isogonal.csv\n", f);
+  s = write_reference(f, sc, err);
+  return close_out(f, path, s, err);
+}
+
+static tdv_status write_isogonal(const char *dir, const tdv_meanfield_scene *sc, tdv_err *err) {
+  char path[PATH_CAP];
+  FILE *f = open_out(dir, "isogonal.csv", path, err);
+  tdv_status s = TDV_OK;
+  int k;
+  if (!f) return TDV_EIO;
+  fputs("U,N,theta,gamma,N_t1,strain_rate,strain_angle\n", f);
+  for (k = 0; s == TDV_OK && k < sc->iso_sweep; k++) {
+    tdv_meanfield_isogonal iso;
+    const double U = sc->iso_sweep == 1 ? sc->iso_U : sc->iso_U * k / (sc->iso_sweep - 1);
+    s = tdv_meanfield_isogonal_steady(sc, U, &iso, err);
+    if (s == TDV_OK)
+      fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", iso.U, iso.N, iso.theta, iso.gamma,
+              iso.N_t1, iso.strain_rate, iso.strain_angle);
+  }
+  return close_out(f, path, s, err);
+}
+
+/* ---- the command ---- */
+
+static tdv_status load_scene(const tdv_app_args *a, tdv_meanfield_scene *sc, run_series *run,
+                             tdv_err *err) {
+  tdv_status s = tdv_meanfield_scene_load(a->scene, sc, err);
+  int i;
+  for (i = 0; s == TDV_OK && i < a->nsets; i++) s = tdv_meanfield_scene_set(sc, a->sets[i], err);
+  if (s == TDV_OK && a->from_run) {
+    s = read_run(a->from_run, run, err);
+    if (s == TDV_OK) s = adopt_run(sc, run, err);
+  }
+  return s;
+}
+
+static tdv_status solve_and_write(const tdv_meanfield_scene *sc, const char *dir,
+                                  const tdv_app_args *a, const run_series *run, tdv_err *err) {
+  const tdv_idx n = run ? run->n : tdv_meanfield_time_count(sc);
+  double *t = malloc((size_t)n * sizeof *t);
+  tdv_meanfield_row *rows = malloc((size_t)n * sizeof *rows);
+  tdv_status s = TDV_OK;
+  if (!t || !rows) {
+    snprintf(err->msg, sizeof err->msg, "out of memory for %d rows", (int)n);
+    s = TDV_ENOMEM;
+  }
+  if (s == TDV_OK) {
+    if (run)
+      memcpy(t, run->v[RUN_T], (size_t)n * sizeof *t);
+    else
+      tdv_meanfield_times(sc, t, n);
+    s = tdv_meanfield_run(sc, t, n, rows, err);
+  }
+  if (s == TDV_OK) s = tdv_app_mkdir(dir, err);
+  if (s == TDV_OK) s = write_scene(dir, sc, a->from_run, err);
+  if (s == TDV_OK) s = write_series(dir, sc, rows, n, run, err);
+  if (s == TDV_OK) s = write_meta(dir, sc, n, run, err);
+  if (s == TDV_OK && sc->has_isogonal) s = write_isogonal(dir, sc, err);
+  free(t);
+  free(rows);
+  return s;
+}
 
 int tdv_cmd_meanfield(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  return tdv_app_usage("meanfield", "not available in this build");
+  tdv_app_args a;
+  tdv_meanfield_scene sc;
+  run_series run;
+  tdv_err err = {0};
+  char dir[1024];
+  tdv_status s;
+  int rc = tdv_app_parse_args(argc, argv, 1, &a);
+  if (rc) return rc;
+  memset(&run, 0, sizeof run);
+  s = load_scene(&a, &sc, &run, &err);
+  if (s != TDV_OK) {
+    tdv_app_report("meanfield", s, &err);
+    run_series_free(&run);
+    return tdv_app_exit_code(s, 1);
+  }
+  if (a.out)
+    snprintf(dir, sizeof dir, "%s", a.out);
+  else
+    tdv_app_default_out(a.scene, dir, sizeof dir);
+  s = solve_and_write(&sc, dir, &a, a.from_run ? &run : NULL, &err);
+  run_series_free(&run);
+  if (s != TDV_OK) {
+    tdv_app_report("meanfield", s, &err);
+    return TDV_EXIT_FAILED;
+  }
+  fprintf(stderr, "tdv meanfield: wrote %s/{scene.ini,series.csv,series.meta%s}\n", dir,
+          sc.has_isogonal ? ",isogonal.csv" : "");
+  return TDV_EXIT_OK;
 }
