@@ -296,6 +296,7 @@ tdv_status tdv_sim_measure(tdv_sim *s, tdv_sim_row *row, tdv_err *err) {
   row->q = ms.q;
   row->N = ms.N;
   row->Q = ms.Q;
+  row->theta = ms.theta;
   row->elongation = ms.elongation;
   row->aspect_ratio = ms.aspect_ratio;
   row->bowties = ms.bowties;
@@ -310,15 +311,15 @@ tdv_status tdv_sim_measure(tdv_sim *s, tdv_sim_row *row, tdv_err *err) {
 }
 
 const char *tdv_sim_row_header(void) {
-  return "step,t,cells,t1_total,t1_rate,q,N,Q,elongation,aspect_ratio,bowties,"
+  return "step,t,cells,t1_total,t1_rate,q,N,Q,theta,elongation,aspect_ratio,bowties,"
          "flatten_residual,flatten_iterations,t1_refused";
 }
 
 tdv_status tdv_sim_row_write(FILE *out, const tdv_sim_row *r, tdv_err *err) {
-  int n = fprintf(out, "%lld,%.17g,%d,%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%d,%d\n",
+  int n = fprintf(out, "%lld,%.17g,%d,%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%d,%d\n",
                   (long long)r->step, r->t, r->cells, (long long)r->t1_total, r->t1_rate, r->q,
-                  r->N, r->Q, r->elongation, r->aspect_ratio, r->bowties, r->flatten_residual,
-                  r->flatten_iterations, r->t1_refused);
+                  r->N, r->Q, r->theta, r->elongation, r->aspect_ratio, r->bowties,
+                  r->flatten_residual, r->flatten_iterations, r->t1_refused);
   if (n < 0) return TDV_FAIL(err, TDV_EIO, "series: write failed");
   return TDV_OK;
 }

@@ -33,6 +33,7 @@ typedef struct tdv_sim_row {
   int64_t t1_total;        /* flips since t = 0 */
   double t1_rate;          /* flips per cell per tau since the previous row */
   double q, N, Q;          /* triangle order parameters (tdv_measure.h) */
+  double theta;            /* axis of the mean nematic, [0, pi) */
   double elongation;       /* sqrt(a_t / a_0), 80/20 percentile box */
   double aspect_ratio;     /* second-moment aspect ratio relative to t = 0 */
   tdv_idx bowties;         /* interior edges violating Delaunay after the step */
