@@ -31,8 +31,17 @@ tdv_status tdvi_fail(tdv_err *err, tdv_status code, const char *file, int line,
   return code;
 }
 
+/* Allocations left before an injected failure; 0: none injected. */
+static long alloc_failure_countdown;
+
+void tdv_test_fail_alloc(long n) { alloc_failure_countdown = n > 0 ? n : 0; }
+
 void *tdvi_calloc(size_t n, size_t size, const char *what, tdv_err *err) {
   void *p;
+  if (alloc_failure_countdown > 0 && --alloc_failure_countdown == 0) {
+    TDV_FAIL(err, TDV_ENOMEM, "alloc: %s: out of memory (injected)", what);
+    return NULL;
+  }
   if (n == 0) n = 1; /* a valid, freeable pointer for empty arrays */
   if (size != 0 && n > SIZE_MAX / size) {
     TDV_FAIL(err, TDV_ENOMEM, "alloc: %s: %zu x %zu bytes overflows", what, n, size);

@@ -36,4 +36,10 @@ typedef struct tdv_err {
 /** Name of a status code ("TDV_EPARSE", ...); never NULL. */
 const char *tdv_strerror(tdv_status s);
 
+/** Fault injection for the tests of out-of-memory paths (SQLite's idea):
+ *  the n-th allocation of the core from now on fails as if memory were
+ *  exhausted (n >= 1); n = 0 turns it off.  Process-wide state, not
+ *  thread-safe; the tdv program never calls it. */
+void tdv_test_fail_alloc(long n);
+
 #endif /* TDV_STATUS_H */
