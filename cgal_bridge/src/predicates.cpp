@@ -1,7 +1,14 @@
 /*
- * predicates.cpp -- orientation and in-circle signs: exact (CGAL's filtered
- * Epick predicates) and plain double (Shewchuk's orient2dfast and
- * incirclefast, NOT robust; kept to measure what exactness buys, DESIGN §2).
+ * predicates.cpp -- orientation and in-circle signs: exact (a semi-static
+ * double filter, filter.hpp, in front of CGAL's exact Epick predicates) and
+ * plain double (Shewchuk's orient2dfast and incirclefast, NOT robust; kept
+ * to measure what exactness buys, DESIGN §2).
+ *
+ * The exact path: the filter evaluates the same determinant as the naive
+ * function plus an error bound, a handful of extra operations; only when it
+ * abstains (near-degenerate input, or magnitudes near the ends of the double
+ * range) does CGAL decide, in a separate non-inlined function so that the
+ * common path stays a leaf.
  *
  * Sign conventions.  CGAL's orientation() returns LEFT_TURN (= +1) when c is
  * left of a->b, our +1.  CGAL's side_of_oriented_circle(a, b, c, d) returns
@@ -12,6 +19,7 @@
  */
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include "filter.hpp"
 #include "guard.hpp"
 
 namespace {
@@ -37,22 +45,41 @@ int guarded_sign(F &&body) noexcept {
   return s;
 }
 
-}  // namespace
+#if defined(__GNUC__)
+#define TDVCG_NOINLINE __attribute__((noinline))
+#else
+#define TDVCG_NOINLINE
+#endif
 
-int tdvcg_orient2d(const double a[2], const double b[2],
-                   const double c[2]) noexcept {
+TDVCG_NOINLINE int orient2d_exact(const double a[2], const double b[2],
+                                  const double c[2]) noexcept {
   return guarded_sign([&]() {
     return static_cast<int>(
         CGAL::orientation(P(a[0], a[1]), P(b[0], b[1]), P(c[0], c[1])));
   });
 }
 
-int tdvcg_incircle(const double a[2], const double b[2], const double c[2],
-                   const double d[2]) noexcept {
+TDVCG_NOINLINE int incircle_exact(const double a[2], const double b[2],
+                                  const double c[2],
+                                  const double d[2]) noexcept {
   return guarded_sign([&]() {
     return static_cast<int>(CGAL::side_of_oriented_circle(
         P(a[0], a[1]), P(b[0], b[1]), P(c[0], c[1]), P(d[0], d[1])));
   });
+}
+
+}  // namespace
+
+int tdvcg_orient2d(const double a[2], const double b[2],
+                   const double c[2]) noexcept {
+  const int s = tdvcg_filter::orient2d(a, b, c);
+  return s != 0 ? s : orient2d_exact(a, b, c);
+}
+
+int tdvcg_incircle(const double a[2], const double b[2], const double c[2],
+                   const double d[2]) noexcept {
+  const int s = tdvcg_filter::incircle(a, b, c, d);
+  return s != 0 ? s : incircle_exact(a, b, c, d);
 }
 
 /* Shewchuk's orient2dfast: c as origin, one 2x2 determinant. */

@@ -1,7 +1,7 @@
 /*
- * oracle_gmp.h -- exact orientation and in-circle signs in GMP rationals,
- * independent of CGAL: the reference the bridge's predicates are tested
- * against, and the "truth" column of `tdv bench`.
+ * oracle_gmp.h -- exact orientation and in-circle signs, and correctly
+ * rounded circumcentres, in GMP rationals, independent of CGAL: the
+ * reference the bridge is tested against, and the "truth" of `tdv bench`.
  *
  * Every finite double is a rational (mpq_set_d is exact), so the
  * determinants below are evaluated without any rounding.  Slow (allocates
@@ -29,6 +29,15 @@ int tdv_oracle_orient2d(const double a[2], const double b[2],
  *  checked): every coordinate finite.  Cannot fail.  O(1). */
 int tdv_oracle_incircle(const double a[2], const double b[2],
                         const double c[2], const double d[2]);
+
+/** The circumcentre of triangle (a, b, c), either orientation, computed in
+ *  rationals and rounded once to the nearest double per coordinate (ties to
+ *  even; the subnormal range included): the reference for the error of the
+ *  bridge's constructions.  Returns 0 and writes out[2]; -1 when the points
+ *  are collinear or a coordinate rounds beyond DBL_MAX (out untouched).
+ *  Precondition (not checked): every coordinate finite.  O(1). */
+int tdv_oracle_circumcenter(const double a[2], const double b[2],
+                            const double c[2], double out[2]);
 
 #ifdef __cplusplus
 }
