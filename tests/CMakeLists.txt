@@ -46,3 +46,16 @@ target_link_libraries(tdv_header_checks PRIVATE PkgConfig::GSL)
 
 # The fuzz smoke run of the input parsers (fuzz/smoke.cmake).
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/smoke.cmake)
+
+# -O0 and -O2 give byte-identical outputs (regress/o0_o2.cmake): builds only
+# the `tdv` target of the O0 preset into build/O0 (reused when present; about
+# a minute from scratch on 2 cores), then runs two small scenes with both
+# binaries.  Only in optimised builds, where TARGET_FILE:tdv is the -O2 one.
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_test(NAME "regress: -O0 and -O2 builds write byte-identical series.csv"
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                   -DBINARY_O2=$<TARGET_FILE:tdv> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/o0_o2
+                   -DJOBS=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/regress/o0_o2.cmake)
+  set_tests_properties("regress: -O0 and -O2 builds write byte-identical series.csv"
+                       PROPERTIES TIMEOUT 1800 LABELS "regress;slow")
+endif()

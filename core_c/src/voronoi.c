@@ -38,13 +38,33 @@ tdv_status tdv_voronoi_vertices(const tdv_mesh *m, const tdv_geom *geo,
   return TDV_OK;
 }
 
+/* cot of the angle at o, and the cross product it divides by.  The two
+ * side vectors are first multiplied by the one power of two that brings
+ * their largest component into [1, 2): exact, and it cancels in the ratio,
+ * so the value is bit for bit the unscaled formula's wherever that neither
+ * under- nor overflows, and a triangle and its 2^k multiple give the same
+ * bits up to the ends of the double range (2^-1074 to 2^1023; the products
+ * of coordinates themselves would underflow below 2^-537 and overflow
+ * above 2^511).  *cross is then exactly 0 only for collinear sides (or a
+ * side 2^1074 times shorter than the other). */
+static double cot_cross(const double p[2], const double o[2], const double r[2],
+                        double *cross) {
+  double d[4] = {p[0] - o[0], p[1] - o[1], r[0] - o[0], r[1] - o[1]};
+  double big = fmax(fmax(fabs(d[0]), fabs(d[1])), fmax(fabs(d[2]), fabs(d[3])));
+  if (big > 0.0 && isfinite(big)) {
+    int s = ilogb(big);
+    for (int k = 0; k < 4; k++) d[k] = ldexp(d[k], -s);
+  }
+  *cross = d[0] * d[3] - d[1] * d[2];
+  return (d[0] * d[2] + d[1] * d[3]) / fabs(*cross);
+}
+
 /* The angle at o is unsigned, in (0, pi): |cross| makes the value the same
  * for either order of p and r, i.e. for either orientation of the
  * triangle. */
 double tdv_voronoi_cot(const double p[2], const double o[2], const double r[2]) {
-  double ux = p[0] - o[0], uy = p[1] - o[1];
-  double vx = r[0] - o[0], vy = r[1] - o[1];
-  return (ux * vx + uy * vy) / fabs(ux * vy - uy * vx);
+  double cross;
+  return cot_cross(p, o, r, &cross);
 }
 
 /* cot of the angle opposite half-edge h in its face, the apex being the
@@ -56,18 +76,18 @@ double tdv_voronoi_cot(const double p[2], const double o[2], const double r[2]) 
  *         a -h-> b
  */
 static double side_cot(const tdv_mesh *m, tdv_idx h, int *degenerate) {
-  double a[2], b[2], c[2], cross;
+  double a[2], b[2], c[2], cross, cot;
   *degenerate = 0;
   if (m->he_face[h] == TDV_NONE) return 0.0;
   position(m, m->he_orig[h], a);
   position(m, m->he_orig[tdv_he_twin(h)], b);
   position(m, m->he_orig[m->he_prev[h]], c);
-  cross = (a[0] - c[0]) * (b[1] - c[1]) - (a[1] - c[1]) * (b[0] - c[0]);
+  cot = cot_cross(a, c, b, &cross);
   if (cross == 0.0) {
     *degenerate = 1;
     return 0.0;
   }
-  return tdv_voronoi_cot(a, c, b);
+  return cot;
 }
 
 /* PAPER: eq:Delaunay.  l = (|e|/2)(cot alpha + cot alpha') is the distance

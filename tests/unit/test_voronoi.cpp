@@ -175,10 +175,12 @@ TEST_CASE("interface_lengths reports degenerate faces and non-finite values", "[
     CHECK(std::string(err.msg).find("face 1 of edge 0") != std::string::npos);
   }
   SECTION("overflowing lengths: TDV_ERANGE naming the edge") {
-    // Coordinates near 1e300: |e| = 2e300 is finite but the dot products
-    // overflow (1e600), so the cotangent is inf/inf = NaN.
-    const double a[2] = {-1e300, 0}, b[2] = {1e300, 0}, c[2] = {0, 1e300},
-                 d[2] = {0, -1e300};
+    // |e| = 2L = 2e300 is finite, but the flat kite with apices at height
+    // h = +-1 has cot = (h^2 - L^2) / (2 L h) at each apex, so
+    // l = (|e| / 2)(cot + cot') = h - L^2 / h = -1e600: -inf.  (The
+    // cotangents themselves are scale-free, voronoi.c, and finite here.)
+    const double a[2] = {-1e300, 0}, b[2] = {1e300, 0}, c[2] = {0, 1},
+                 d[2] = {0, -1};
     tdvt::mesh_ptr m = tdvt::build(tdvt::kite(a, b, c, d));
     REQUIRE(m);
     CHECK(tdv_voronoi_interface_lengths(m.get(), ell.data(), &err) == TDV_ERANGE);
