@@ -80,7 +80,15 @@ static tdv_status signed_length(const tdv_mesh *m, tdv_idx e, double *ell,
 static tdv_status judge(const tdv_mesh *m, tdv_idx e, const tdv_geom *geo,
                         double threshold, int *flips, double *ell,
                         tdv_err *err) {
-  tdv_status st;
+  tdv_idx k[4];
+  double p[4][2];
+  tdv_status st = kite_points(m, e, k, p, err);
+  if (st != TDV_OK) return st;
+  /* Both triangles strictly counter-clockwise (exactly): a flat face has
+     no circumcircle, so neither criterion means anything there. */
+  if (geo->orient2d(p[0], p[1], p[2]) <= 0 || geo->orient2d(p[1], p[0], p[3]) <= 0)
+    return TDV_FAIL(err, TDV_EDEGEN, "t1: the kite of edge %d has a flat or inverted face",
+                    (int)e);
   if (threshold == 0.0) {
     int sign = 0;
     st = tdv_t1_incircle(m, e, geo, &sign, err);
@@ -97,16 +105,12 @@ static int threshold_ok(double t) { return isfinite(t) && t >= 0.0; }
 
 tdv_status tdv_t1_decide(const tdv_mesh *m, tdv_idx e, const tdv_geom *geo,
                          double threshold, int *flips, tdv_err *err) {
-  tdv_idx k[4];
-  double p[4][2], ell;
-  tdv_status st;
-  if (!m || !geo || !geo->incircle || !flips)
+  double ell;
+  if (!m || !geo || !geo->incircle || !geo->orient2d || !flips)
     return TDV_FAIL(err, TDV_EINVAL, "t1: NULL mesh, geometry or output");
   if (!threshold_ok(threshold))
     return TDV_FAIL(err, TDV_EINVAL,
                     "t1: threshold %g is not a finite number >= 0", threshold);
-  st = kite_points(m, e, k, p, err);
-  if (st != TDV_OK) return st;
   return judge(m, e, geo, threshold, flips, &ell, err);
 }
 

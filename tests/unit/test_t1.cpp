@@ -477,3 +477,19 @@ TEST_CASE("t1 stage: argument checks", "[unit][t1]") {
                        nullptr, &err) == TDV_ERANGE);
   }
 }
+
+TEST_CASE("a kite with a flat face is refused by the criterion, not judged", "[unit][t1]") {
+  // c lies on the segment ab: triangle (a, b, c) has no circumcircle, so
+  // neither the in-circle sign nor the interface length means anything.
+  const double a[2] = {0, 0}, b[2] = {2, 0}, c[2] = {1, 0}, d[2] = {1, -1};
+  tdvt::mesh_ptr m = tdvt::build(tdvt::kite(a, b, c, d));
+  REQUIRE(m);
+  tdv_geom geo = tdvt::exact_geom();
+  for (double threshold : {0.0, 0.06}) {
+    int flips = -1;
+    tdv_err err{};
+    CHECK(tdv_t1_decide(m.get(), 0, &geo, threshold, &flips, &err) == TDV_EDEGEN);
+    CHECK(std::string(err.msg).find("edge 0") != std::string::npos);
+    CHECK(flips == -1);
+  }
+}
