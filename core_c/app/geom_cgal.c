@@ -58,19 +58,31 @@ static tdv_status lsq_solve(int32_t m, int32_t n, size_t nnz,
       err);
 }
 
-/* A mode value outside its enum selects the default (exact predicates,
- * double constructions), which g->predicates / g->constructions then name. */
-static tdv_status lsq_cg(int32_t m, int32_t np, const double *xy, size_t nnz,
-                         const int32_t *rows, const int32_t *cols,
-                         const double *vals, const double *b, double damping,
-                         double rtol, int32_t max_iter, double *x,
-                         int32_t *iterations, tdv_err *err) {
+/* The core's tdv_spd is the bridge's tdvcg_spd under another name: the
+ * pointer is only ever converted back here. */
+static tdv_spd *spd_alloc(tdv_err *err) {
   tdvcg_error be = {TDVCG_OK, ""};
-  return from_bridge(tdvcg_lsq_cg(m, np, xy, nnz, rows, cols, vals, b, damping,
-                                  rtol, max_iter, x, iterations, &be),
+  tdvcg_spd *s = tdvcg_spd_alloc(&be);
+  if (!s) from_bridge(be.code, &be, err);
+  return (tdv_spd *)(void *)s;
+}
+
+static void spd_free(tdv_spd *s) { tdvcg_spd_free((tdvcg_spd *)(void *)s); }
+
+static tdv_status spd_solve(tdv_spd *s, int32_t np, const int32_t *row_ptr,
+                            const int32_t *cols, const double *vals,
+                            const double *xy, const double *b, double *x,
+                            double rtol, int32_t max_iter, int32_t *iterations,
+                            tdv_err *err) {
+  tdvcg_error be = {TDVCG_OK, ""};
+  return from_bridge(tdvcg_spd_solve((tdvcg_spd *)(void *)s, np, row_ptr, cols,
+                                     vals, xy, b, x, rtol, max_iter, iterations,
+                                     &be),
                      &be, err);
 }
 
+/* A mode value outside its enum selects the default (exact predicates,
+ * double constructions), which g->predicates / g->constructions then name. */
 void tdv_geom_cgal(tdv_geom *g, tdv_predicates p, tdv_constructions c) {
   const int naive = p == TDV_PREDICATES_NAIVE;
   g->predicates = naive ? TDV_PREDICATES_NAIVE : TDV_PREDICATES_EXACT;
@@ -83,5 +95,7 @@ void tdv_geom_cgal(tdv_geom *g, tdv_predicates p, tdv_constructions c) {
                         : circumcenter_double;
   g->delaunay = delaunay;
   g->lsq_solve = lsq_solve;
-  g->lsq_cg = lsq_cg;
+  g->spd_alloc = spd_alloc;
+  g->spd_free = spd_free;
+  g->spd_solve = spd_solve;
 }

@@ -1,18 +1,20 @@
 /*
  * flatten.c -- least-squares flattening of the tension triangulation
- * (Levenberg-Marquardt, linear steps by the bridge) and the relaxation of
+ * (damped Newton, linear steps by the bridge) and the relaxation of
  * intrinsic tensions toward the geometric lengths.  PAPER: alg:tissue-sim;
  * reference_code.md §2.3, §3.
  *
- * Owns the residual vector and its Jacobian (as triplets) and the damping
- * schedule; the sparse linear algebra is the bridge's (geo->lsq_cg, or
- * geo->lsq_solve; STYLE §7).  Works on copies of the positions and writes
- * the mesh only on success.
+ * Owns the residuals, the gradient, the Hessian (assembled here into 2x2
+ * block CSR) or the Jacobian (triplets, for the Cholesky path), and the
+ * damping and forcing schedules; the sparse linear algebra is the
+ * bridge's (geo->spd_solve through a cached handle, or geo->lsq_solve;
+ * STYLE §7).  Works on copies of the positions and writes the mesh only
+ * on success.
  *
  * Unknowns are interleaved, column 2v = x of vertex v, 2v + 1 = y, so the
- * normal matrix has 2x2 blocks along the vertex adjacency.  Rows: edges
+ * Hessian has 2x2 blocks along the vertex adjacency.  Residual rows: edges
  * 0..ne-1, area pulls ne..ne+nf-1, anti-collapse terms ne+nf..ne+2nf-1
- * (inactive ones are empty rows with residual 0).
+ * (inactive ones are 0).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -35,11 +37,11 @@
  * change nothing further. */
 #define FLATTEN_XTOL 1e-14
 
-/* Default (and smallest) damping.  J^T J has diagonal entries ~3 (unit-vector
- * rows of ~6 edges per vertex); its smallest non-rigid eigenvalue on a
- * patch of N vertices is ~1/N (long-wavelength modes), >= 1e-5 up to
- * N = 1e5, so 1e-9 leaves Gauss-Newton steps unbiased to 1e-4 while keeping
- * the rigid-motion null space regular (condition <= ~1e10). */
+/* Default (and smallest) damping.  The Hessian has diagonal entries ~3
+ * (unit-vector rows of ~6 edges per vertex); its smallest non-rigid
+ * eigenvalue on a patch of N vertices is ~1/N (long-wavelength modes),
+ * >= 1e-5 up to N = 1e5, so 1e-9 leaves Newton steps unbiased to 1e-4 while
+ * keeping the rigid-motion null space regular (condition <= ~1e10). */
 #define FLATTEN_DAMPING 1e-9
 
 /* Relative noise of the energy near the optimum: E is a sum of squares of
@@ -48,14 +50,14 @@
  * judged by the gradient instead. */
 #define FLATTEN_E_NOISE 1e-12
 
-/* Default forcing term of the multigrid solves.  With residuals of ~1e-3 at
- * the optimum (per-triangle increments are not compatible), a Gauss-Newton
- * step contracts the gradient by ~1e-3 however exactly it is solved, so a
- * linear residual of 1e-3 loses nothing and costs 3 decades of CG
- * (about 5 multigrid-preconditioned iterations). */
-#define FLATTEN_FORCING 1e-3
+/* Default largest forcing term (relative residual) of a multigrid solve;
+ * see forcing_term.  From a warm start after a time step (max |grad| ~
+ * 1e-2 Lbar) the first Newton step leaves ~1e-2 of the gradient through
+ * the nonlinearity alone, so solving it further is wasted, and 0.1 would
+ * cost an extra solve (measured). */
+#define FLATTEN_FORCING 1e-2
 
-/* Default CG iterations per multigrid solve: ~5 are typical, so 200 only
+/* Default CG iterations per multigrid solve: 2-10 are typical, so 200 only
  * stops a solve that has stopped converging. */
 #define FLATTEN_CG_MAX_ITER 200
 
@@ -65,15 +67,32 @@
 struct tdv_flatten_ws {
   tdv_idx nv, ne, nf;
   int32_t nrow, ncol; /* ne + 2 nf residuals, 2 nv unknowns */
-  size_t nnz;         /* triplets of the current Jacobian */
-  int32_t *rows, *cols;
-  double *vals;       /* [4 ne + 12 nf] */
-  double *r, *g;      /* residual [nrow], gradient [ncol] at the iterate */
-  double *rt, *gt;    /* the same at the trial point */
-  double *b, *dx;     /* -r [nrow], step [ncol] */
+  double *r, *rt;     /* residuals [nrow] at the iterate and the trial */
+  double *g, *gt;     /* gradients [ncol] at the iterate and the trial */
+  double *rhs, *dx;   /* -g and the step [ncol] */
   double *x, *y;      /* iterate [nv] */
-  double *xy;         /* iterate interleaved [2 nv], for the multigrid */
   double *tx, *ty;    /* trial point [nv] */
+  double *xy;         /* iterate interleaved [ncol], for the multigrid */
+  /* The Hessian in block CSR (2x2 blocks): block row v holds v and its
+   * neighbours in ascending order, blocks blk[v] .. blk[v+1]-1. */
+  tdv_idx *blk;       /* [nv + 1] */
+  tdv_idx *nbr, *tag; /* [nv + 2ne] column vertex of each block, and the
+                         half-edge that made it (TDV_NONE: the diagonal) */
+  tdv_idx *slot;      /* [2ne] block of half-edge h in the row of its origin,
+                         counted from blk[origin] */
+  tdv_idx *dslot;     /* [nv] the diagonal block of each row, likewise */
+  double *vals;       /* [4 (nv + 2ne)] blocks (xx, xy, yx, yy), the
+                         damping included */
+  /* The Jacobian as triplets for the Cholesky path, allocated at its first
+   * use: 4 per edge row, 6 per area and anti-collapse row. */
+  size_t tnnz;
+  int32_t *trows, *tcols;
+  double *tvals, *tb;
+  /* The cached solver, allocated at the first multigrid solve through the
+   * table it came from, and freed through the same table. */
+  tdv_spd *spd;
+  tdv_spd *(*spd_alloc)(tdv_err *err);
+  void (*spd_free)(tdv_spd *s);
 };
 
 tdv_flatten_opts tdv_flatten_opts_default(void) {
@@ -116,29 +135,25 @@ tdv_status tdv_flatten_opts_check(const tdv_flatten_opts *o, tdv_err *err) {
 
 void tdv_flatten_ws_free(tdv_flatten_ws *ws) {
   if (!ws) return;
-  free(ws->rows);
-  free(ws->cols);
-  free(ws->vals);
-  free(ws->r);
-  free(ws->g);
-  free(ws->rt);
-  free(ws->gt);
-  free(ws->b);
-  free(ws->dx);
-  free(ws->x);
-  free(ws->y);
-  free(ws->xy);
-  free(ws->tx);
-  free(ws->ty);
+  if (ws->spd) ws->spd_free(ws->spd);
+  {
+    void *buf[] = {ws->r,   ws->rt,  ws->g,     ws->gt,    ws->rhs,   ws->dx,
+                   ws->x,   ws->y,   ws->tx,    ws->ty,    ws->xy,    ws->blk,
+                   ws->nbr, ws->tag, ws->slot,  ws->dslot, ws->vals,  ws->trows,
+                   ws->tcols, ws->tvals, ws->tb};
+    for (size_t i = 0; i < sizeof buf / sizeof buf[0]; i++) free(buf[i]);
+  }
   free(ws);
 }
 
 tdv_flatten_ws *tdv_flatten_ws_alloc(tdv_idx nv, tdv_idx ne, tdv_idx nf,
                                      tdv_err *err) {
   tdv_flatten_ws *ws;
-  size_t cap, nr, nc, n = (size_t)nv;
+  size_t nr, nc, n = (size_t)nv, nb;
+  /* int32 indices: the Jacobian's rows and columns, and the Hessian's
+   * entries, 4 (nv + 2 ne) of them. */
   if (nv < 1 || ne < 1 || nf < 1 || (int64_t)ne + 2 * (int64_t)nf > INT32_MAX ||
-      2 * (int64_t)nv > INT32_MAX) {
+      4 * ((int64_t)nv + 2 * (int64_t)ne) > INT32_MAX) {
     TDV_FAIL(err, TDV_EINVAL, "flatten: bad sizes nv %d ne %d nf %d", (int)nv,
              (int)ne, (int)nf);
     return NULL;
@@ -149,23 +164,26 @@ tdv_flatten_ws *tdv_flatten_ws_alloc(tdv_idx nv, tdv_idx ne, tdv_idx nf,
   ws->nf = nf;
   ws->nrow = (int32_t)(ne + 2 * nf);
   ws->ncol = (int32_t)(2 * nv);
-  cap = 4 * (size_t)ne + 12 * (size_t)nf;
   nr = (size_t)ws->nrow;
   nc = (size_t)ws->ncol;
-  if (!(ws->rows = tdvi_calloc(cap, sizeof(int32_t), "flatten rows", err)) ||
-      !(ws->cols = tdvi_calloc(cap, sizeof(int32_t), "flatten cols", err)) ||
-      !(ws->vals = tdvi_calloc(cap, sizeof(double), "flatten vals", err)) ||
-      !(ws->r = tdvi_calloc(nr, sizeof(double), "flatten r", err)) ||
+  nb = n + 2 * (size_t)ne;
+  if (!(ws->r = tdvi_calloc(nr, sizeof(double), "flatten r", err)) ||
       !(ws->rt = tdvi_calloc(nr, sizeof(double), "flatten r", err)) ||
-      !(ws->b = tdvi_calloc(nr, sizeof(double), "flatten b", err)) ||
       !(ws->g = tdvi_calloc(nc, sizeof(double), "flatten g", err)) ||
       !(ws->gt = tdvi_calloc(nc, sizeof(double), "flatten g", err)) ||
+      !(ws->rhs = tdvi_calloc(nc, sizeof(double), "flatten rhs", err)) ||
       !(ws->dx = tdvi_calloc(nc, sizeof(double), "flatten dx", err)) ||
       !(ws->x = tdvi_calloc(n, sizeof(double), "flatten x", err)) ||
       !(ws->y = tdvi_calloc(n, sizeof(double), "flatten y", err)) ||
-      !(ws->xy = tdvi_calloc(2 * n, sizeof(double), "flatten xy", err)) ||
       !(ws->tx = tdvi_calloc(n, sizeof(double), "flatten x", err)) ||
-      !(ws->ty = tdvi_calloc(n, sizeof(double), "flatten y", err))) {
+      !(ws->ty = tdvi_calloc(n, sizeof(double), "flatten y", err)) ||
+      !(ws->xy = tdvi_calloc(nc, sizeof(double), "flatten xy", err)) ||
+      !(ws->blk = tdvi_calloc(n + 1, sizeof(tdv_idx), "flatten blocks", err)) ||
+      !(ws->nbr = tdvi_calloc(nb, sizeof(tdv_idx), "flatten blocks", err)) ||
+      !(ws->tag = tdvi_calloc(nb, sizeof(tdv_idx), "flatten blocks", err)) ||
+      !(ws->slot = tdvi_calloc(2 * (size_t)ne, sizeof(tdv_idx), "flatten slots", err)) ||
+      !(ws->dslot = tdvi_calloc(n, sizeof(tdv_idx), "flatten slots", err)) ||
+      !(ws->vals = tdvi_calloc(4 * nb, sizeof(double), "flatten Hessian", err))) {
     tdv_flatten_ws_free(ws);
     return NULL;
   }
@@ -187,21 +205,43 @@ tdv_status tdv_flatten_targets(const tdv_mesh *m, const tdv_fields *f,
   return TDV_OK;
 }
 
-/* ---- residuals, gradient, Jacobian -------------------------------------- */
+/* ---- residuals and gradient --------------------------------------------- */
 
-static void put(tdv_flatten_ws *ws, int32_t row, int32_t col, double v) {
-  ws->rows[ws->nnz] = row;
-  ws->cols[ws->nnz] = col;
-  ws->vals[ws->nnz] = v;
-  ws->nnz++;
+/* The corners of face f, counter-clockwise from face_he[f], and its
+ * half-edges h[i] from v[i] to v[i+1]. */
+static void face_corners(const tdv_mesh *m, tdv_idx f, tdv_idx v[3], tdv_idx h[3]) {
+  h[0] = m->face_he[f];
+  h[1] = m->he_next[h[0]];
+  h[2] = m->he_prev[h[0]];
+  for (int i = 0; i < 3; i++) v[i] = m->he_orig[h[i]];
 }
 
-/* Edge residuals r[e] = |t_a - t_b| - lbar_e, their gradient terms into g
- * and, with jac, their Jacobian rows (u, -u), u the unit vector b -> a.
- * A zero-length edge has no direction: returns its id, else TDV_NONE. */
-static tdv_idx edge_terms(const tdv_mesh *m, const double *x, const double *y,
-                          const double *lbar, tdv_flatten_ws *ws, int jac,
-                          double *r, double *g) {
+/* Signed area of the face with corners v[3], and its gradient d[i][2] =
+ * (dA/dx_i, dA/dy_i) = ((y_{i+1} - y_{i-1}) / 2, (x_{i-1} - x_{i+1}) / 2). */
+static double face_area(const tdv_idx v[3], const double *x, const double *y,
+                        double d[3][2]) {
+  for (int i = 0; i < 3; i++) {
+    const tdv_idx p = v[(i + 1) % 3], q = v[(i + 2) % 3];
+    d[i][0] = 0.5 * (y[p] - y[q]);
+    d[i][1] = 0.5 * (x[q] - x[p]);
+  }
+  return 0.5 * ((x[v[1]] - x[v[0]]) * (y[v[2]] - y[v[0]]) -
+                (x[v[2]] - x[v[0]]) * (y[v[1]] - y[v[0]]));
+}
+
+/* r, g and E = |r|^2 / 2 at positions (x, y): edge residuals
+ * r_e = |t_a - t_b| - lbar_e with gradient r_e (u, -u), u the unit vector
+ * b -> a; the area pull sqrt(mu_A)(A - A0) and the anti-collapse
+ * sqrt(w mu_A) relu(c A0 - A), with gradient r dA/dt times sqrt(mu_A) and
+ * -sqrt(w mu_A).  Returns the id of a zero-length edge (nothing else valid
+ * then), or TDV_NONE. */
+static tdv_idx evaluate(const tdv_mesh *m, const double *x, const double *y,
+                        const double *lbar, const tdv_flatten_opts *o,
+                        tdv_flatten_ws *ws, double *r, double *g, double *E) {
+  const double sa = sqrt(o->mu_A), sr = sqrt(o->relu_weight * o->mu_A);
+  const double floor_A = o->relu_frac * o->A0;
+  double s = 0;
+  memset(g, 0, (size_t)ws->ncol * sizeof *g);
   for (tdv_idx e = 0; e < m->ne; e++) {
     const tdv_idx a = m->he_orig[2 * e], b = m->he_orig[2 * e + 1];
     const double dx = x[a] - x[b], dy = y[a] - y[b];
@@ -215,68 +255,21 @@ static tdv_idx edge_terms(const tdv_mesh *m, const double *x, const double *y,
     g[2 * a + 1] += r[e] * uy;
     g[2 * b] -= r[e] * ux;
     g[2 * b + 1] -= r[e] * uy;
-    if (jac) {
-      put(ws, e, 2 * a, ux);
-      put(ws, e, 2 * a + 1, uy);
-      put(ws, e, 2 * b, -ux);
-      put(ws, e, 2 * b + 1, -uy);
-    }
   }
-  return TDV_NONE;
-}
-
-/* Adds s * dA/dt to the gradient (and, with jac, row `row` of J), dA the
- * area gradient of the face with corners v[3]:
- *   dA/dx_i = (y_{i+1} - y_{i-1}) / 2,   dA/dy_i = (x_{i-1} - x_{i+1}) / 2. */
-static void area_row(tdv_flatten_ws *ws, const tdv_idx v[3], const double *x,
-                     const double *y, int32_t row, double s, double res,
-                     int jac, double *g) {
-  for (int i = 0; i < 3; i++) {
-    const tdv_idx p = v[(i + 1) % 3], q = v[(i + 2) % 3];
-    const double ax = s * 0.5 * (y[p] - y[q]), ay = s * 0.5 * (x[q] - x[p]);
-    g[2 * v[i]] += res * ax;
-    g[2 * v[i] + 1] += res * ay;
-    if (jac) {
-      put(ws, row, 2 * v[i], ax);
-      put(ws, row, 2 * v[i] + 1, ay);
-    }
-  }
-}
-
-/* Face residuals: the area pull sqrt(mu_A)(A - A0) and the anti-collapse
- * sqrt(w mu_A) relu(c A0 - A), with their gradient terms and rows. */
-static void face_terms(const tdv_mesh *m, const double *x, const double *y,
-                       const tdv_flatten_opts *o, tdv_flatten_ws *ws, int jac,
-                       double *r, double *g) {
-  const double sa = sqrt(o->mu_A), sr = sqrt(o->relu_weight * o->mu_A);
-  const double floor_A = o->relu_frac * o->A0;
   for (tdv_idx f = 0; f < m->nf; f++) {
-    const tdv_idx h = m->face_he[f];
-    const tdv_idx v[3] = {m->he_orig[h], m->he_orig[m->he_next[h]],
-                          m->he_orig[m->he_prev[h]]};
-    const double A = 0.5 * ((x[v[1]] - x[v[0]]) * (y[v[2]] - y[v[0]]) -
-                            (x[v[2]] - x[v[0]]) * (y[v[1]] - y[v[0]]));
+    tdv_idx v[3], h[3];
+    double d[3][2], A, ga;
     const int32_t ra = ws->ne + f, rr = ws->ne + ws->nf + f;
+    face_corners(m, f, v, h);
+    A = face_area(v, x, y, d);
     r[ra] = sa * (A - o->A0);
-    area_row(ws, v, x, y, ra, sa, r[ra], jac, g);
     r[rr] = A < floor_A ? sr * (floor_A - A) : 0.0;
-    if (r[rr] > 0) area_row(ws, v, x, y, rr, -sr, r[rr], jac, g);
+    ga = sa * r[ra] - sr * r[rr]; /* dE/dA */
+    for (int i = 0; i < 3; i++) {
+      g[2 * v[i]] += ga * d[i][0];
+      g[2 * v[i] + 1] += ga * d[i][1];
+    }
   }
-}
-
-/* r, g and E = |r|^2 / 2 at positions (x, y); with jac also the Jacobian
- * triplets (replacing the previous ones).  Returns the id of a zero-length
- * edge (nothing else valid then), or TDV_NONE. */
-static tdv_idx evaluate(const tdv_mesh *m, const double *x, const double *y,
-                        const double *lbar, const tdv_flatten_opts *o,
-                        tdv_flatten_ws *ws, int jac, double *r, double *g,
-                        double *E) {
-  double s = 0;
-  tdv_idx bad;
-  memset(g, 0, (size_t)ws->ncol * sizeof *g);
-  if (jac) ws->nnz = 0;
-  if ((bad = edge_terms(m, x, y, lbar, ws, jac, r, g)) != TDV_NONE) return bad;
-  face_terms(m, x, y, o, ws, jac, r, g);
   for (int32_t i = 0; i < ws->nrow; i++) s += r[i] * r[i];
   *E = 0.5 * s;
   return TDV_NONE;
@@ -287,6 +280,250 @@ static double max_abs(const double *v, int32_t n) {
   for (int32_t i = 0; i < n; i++) mx = fmax(mx, fabs(v[i]));
   return mx;
 }
+
+/* ---- the Newton model ---------------------------------------------------
+ *
+ * H = J^T J + sum_k r_k d^2 r_k, the exact Hessian of E:
+ *   edge e:  r_e d^2 l_e = (r_e / l_e) n n^T on (t_a, -t_b), n the unit
+ *            normal of the edge (negative for a compressed edge);
+ *   face f:  s H_A with s = mu_A (A - A0) + w mu_A (A - c A0) [relu active]
+ *            (dE/dA), H_A the constant Hessian of the area: d^2 A / dx_i
+ *            dy_j = K_ij / 2, K_ij = +1 for j = i+1, -1 for j = i-1 (mod 3).
+ * Near the minimiser H is positive definite but for the rigid motions, so
+ * Newton converges quadratically: max |grad| 9.2e-3 -> 1.8e-4 -> 3.9e-9 ->
+ * 1.1e-12 after a feedback step on a 144-vertex patch (exact solves),
+ * where Gauss-Newton (J^T J alone) went 6.8e-5 -> 4.9e-8 -> 2.1e-10 after
+ * the first step (~1e-3 a step).  Keeping only each term's positive part
+ * (the stretched edges' curvature) is worse than Gauss-Newton (1.2e-7,
+ * 7.1e-10): on the soft long-wavelength modes the edges' curvatures
+ * cancel, and half of them do not.  Away from the
+ * minimiser H need not be positive: along the rotation about the centroid,
+ * whose J^T J part is 0, its curvature is exactly g . (x - c) / |x - c|^2
+ * (E is rotation invariant), which the damping then exceeds
+ * (rotation_shift); any other negative curvature that the solver meets
+ * (TDV_EDEGEN) makes that iterate fall back to Gauss-Newton. */
+
+/* The coefficient s of H_A for a face of area A (see above) and the weight
+ * wA of dA dA^T. */
+static void face_coefs(const tdv_flatten_opts *o, double A, double *wA, double *s) {
+  const double floor_A = o->relu_frac * o->A0;
+  const int relu = A < floor_A;
+  *wA = o->mu_A + (relu ? o->relu_weight * o->mu_A : 0.0);
+  *s = o->mu_A * (A - o->A0) + (relu ? o->relu_weight * o->mu_A * (A - floor_A) : 0.0);
+}
+
+/* The block pattern of H for the current topology, in O(ne): block row v
+ * holds v and its neighbours in ascending order; slot[h] and dslot[v]
+ * locate the blocks that the edges and faces add to. */
+static void build_pattern(const tdv_mesh *m, tdv_flatten_ws *ws) {
+  const tdv_idx nv = m->nv, nhe = 2 * m->ne;
+  tdv_idx *blk = ws->blk, *fill = ws->dslot; /* dslot is rewritten below */
+  memset(blk, 0, ((size_t)nv + 1) * sizeof *blk);
+  for (tdv_idx h = 0; h < nhe; h++) blk[m->he_orig[h] + 1]++;
+  for (tdv_idx v = 0; v < nv; v++) blk[v + 1] += blk[v] + 1;
+  for (tdv_idx v = 0; v < nv; v++) {
+    ws->nbr[blk[v]] = v;
+    ws->tag[blk[v]] = TDV_NONE;
+    fill[v] = blk[v] + 1;
+  }
+  for (tdv_idx h = 0; h < nhe; h++) {
+    const tdv_idx p = fill[m->he_orig[h]]++;
+    ws->nbr[p] = m->he_orig[h ^ 1];
+    ws->tag[p] = h;
+  }
+  for (tdv_idx v = 0; v < nv; v++) {
+    const tdv_idx b0 = blk[v], b1 = blk[v + 1];
+    /* Insertion sort of the ~7 blocks of the row by column vertex. */
+    for (tdv_idx i = b0 + 1; i < b1; i++)
+      for (tdv_idx j = i; j > b0 && ws->nbr[j - 1] > ws->nbr[j]; j--) {
+        const tdv_idx tn = ws->nbr[j], tt = ws->tag[j];
+        ws->nbr[j] = ws->nbr[j - 1];
+        ws->tag[j] = ws->tag[j - 1];
+        ws->nbr[j - 1] = tn;
+        ws->tag[j - 1] = tt;
+      }
+    for (tdv_idx k = 0; k < b1 - b0; k++) {
+      if (ws->tag[b0 + k] == TDV_NONE) ws->dslot[v] = k;
+      else ws->slot[ws->tag[b0 + k]] = k;
+    }
+  }
+}
+
+/* Add the 2x2 block [[xx, xy], [yx, yy]] to block k of row v. */
+static void add_block(tdv_flatten_ws *ws, tdv_idx v, tdv_idx k, double xx,
+                      double xy, double yx, double yy) {
+  double *p = ws->vals + 4 * (ws->blk[v] + k);
+  p[0] += xx;
+  p[1] += xy;
+  p[2] += yx;
+  p[3] += yy;
+}
+
+/* H + lambda I at positions (x, y) into the blocks of build_pattern;
+ * full = 0 leaves out the curvature terms (Gauss-Newton).  Mirror entries
+ * get the same terms in the same order, each computed once or as a
+ * commuted product, so H is exactly symmetric.  No edge has zero length
+ * (evaluate accepted x, y). */
+static void assemble(const tdv_mesh *m, const double *x, const double *y,
+                     const double *lbar, const tdv_flatten_opts *o, int full,
+                     double lambda, tdv_flatten_ws *ws) {
+  for (tdv_idx v = 0; v < m->nv; v++) { /* row by row: lambda on the diagonal */
+    double *p = ws->vals + 4 * ws->blk[v];
+    memset(p, 0, 4 * (size_t)(ws->blk[v + 1] - ws->blk[v]) * sizeof *p);
+    p[4 * ws->dslot[v]] = p[4 * ws->dslot[v] + 3] = lambda;
+  }
+  for (tdv_idx e = 0; e < m->ne; e++) {
+    const tdv_idx a = m->he_orig[2 * e], b = m->he_orig[2 * e + 1];
+    const double dx = x[a] - x[b], dy = y[a] - y[b];
+    const double l = sqrt(dx * dx + dy * dy), ux = dx / l, uy = dy / l;
+    const double c = full ? (l - lbar[e]) / l : 0.0;
+    /* u u^T + c n n^T, n = (-uy, ux) */
+    const double kxx = ux * ux + c * (uy * uy), kyy = uy * uy + c * (ux * ux);
+    const double kxy = (1.0 - c) * (ux * uy);
+    add_block(ws, a, ws->dslot[a], kxx, kxy, kxy, kyy);
+    add_block(ws, b, ws->dslot[b], kxx, kxy, kxy, kyy);
+    add_block(ws, a, ws->slot[2 * e], -kxx, -kxy, -kxy, -kyy);
+    add_block(ws, b, ws->slot[2 * e + 1], -kxx, -kxy, -kxy, -kyy);
+  }
+  for (tdv_idx f = 0; f < m->nf; f++) {
+    tdv_idx v[3], h[3];
+    double d[3][2], wA, s, q;
+    face_corners(m, f, v, h);
+    face_coefs(o, face_area(v, x, y, d), &wA, &s);
+    q = full ? 0.5 * s : 0.0; /* s d^2A/dx_i dy_j = (s/2) K_ij */
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) {
+        const double kij = j == (i + 1) % 3 ? 1.0 : j == (i + 2) % 3 ? -1.0 : 0.0;
+        const tdv_idx k = i == j ? ws->dslot[v[i]]
+                          : j == (i + 1) % 3 ? ws->slot[h[i]] : ws->slot[h[j] ^ 1];
+        add_block(ws, v[i], k, wA * (d[i][0] * d[j][0]),
+                  wA * (d[i][0] * d[j][1]) + q * kij,
+                  wA * (d[i][1] * d[j][0]) - q * kij, wA * (d[i][1] * d[j][1]));
+      }
+  }
+}
+
+/* Add d to the diagonal of the assembled H (more damping on one model). */
+static void shift_diagonal(tdv_flatten_ws *ws, double d) {
+  for (tdv_idx v = 0; v < ws->nv; v++) {
+    double *p = ws->vals + 4 * (ws->blk[v] + ws->dslot[v]);
+    p[0] += d;
+    p[3] += d;
+  }
+}
+
+/* The damping that makes the rotation about the centroid c a direction of
+ * positive curvature: its curvature is g . (x - c) / |x - c|^2 (see
+ * above), and twice its magnitude when negative leaves a margin for its
+ * coupling to the other modes (of the order of |g|^2). */
+static double rotation_shift(const tdv_flatten_ws *ws) {
+  double cx = 0, cy = 0, gx = 0, xx = 0;
+  for (tdv_idx v = 0; v < ws->nv; v++) {
+    cx += ws->x[v];
+    cy += ws->y[v];
+  }
+  cx /= ws->nv;
+  cy /= ws->nv;
+  for (tdv_idx v = 0; v < ws->nv; v++) {
+    const double ax = ws->x[v] - cx, ay = ws->y[v] - cy;
+    gx += ws->g[2 * v] * ax + ws->g[2 * v + 1] * ay;
+    xx += ax * ax + ay * ay;
+  }
+  return xx > 0 && gx < 0 ? -2.0 * gx / xx : 0.0;
+}
+
+/* Remove from the step dx its translation and its rotation about the
+ * centroid c (mutually orthogonal: the rotation field (-(y - cy), x - cx)
+ * sums to 0).  A Gauss-Newton step has neither (J maps both to 0, and
+ * J^T r is orthogonal to them), so the solution keeps the gauge of the
+ * warm start as the Cholesky path's does; a Newton step has both
+ * (H (rotation) = the rotated gradient), which E ignores to first order. */
+static void remove_rigid(tdv_flatten_ws *ws) {
+  double cx = 0, cy = 0, mx = 0, my = 0, rot = 0, rr = 0;
+  const double n = (double)ws->nv;
+  for (tdv_idx v = 0; v < ws->nv; v++) {
+    cx += ws->x[v];
+    cy += ws->y[v];
+    mx += ws->dx[2 * v];
+    my += ws->dx[2 * v + 1];
+  }
+  cx /= n;
+  cy /= n;
+  mx /= n;
+  my /= n;
+  for (tdv_idx v = 0; v < ws->nv; v++) {
+    const double ax = ws->x[v] - cx, ay = ws->y[v] - cy;
+    rot += ax * ws->dx[2 * v + 1] - ay * ws->dx[2 * v];
+    rr += ax * ax + ay * ay;
+  }
+  rot = rr > 0 ? rot / rr : 0.0;
+  for (tdv_idx v = 0; v < ws->nv; v++) {
+    const double ax = ws->x[v] - cx, ay = ws->y[v] - cy;
+    ws->dx[2 * v] -= mx - rot * ay;
+    ws->dx[2 * v + 1] -= my + rot * ax;
+  }
+}
+
+/* ---- the Jacobian as triplets (Cholesky path: Gauss-Newton) ------------- */
+
+static tdv_status alloc_rows(tdv_flatten_ws *ws, tdv_err *err) {
+  const size_t cap = 4 * (size_t)ws->ne + 12 * (size_t)ws->nf;
+  if (ws->trows) return TDV_OK;
+  if (!(ws->trows = tdvi_calloc(cap, sizeof(int32_t), "flatten rows", err)) ||
+      !(ws->tcols = tdvi_calloc(cap, sizeof(int32_t), "flatten cols", err)) ||
+      !(ws->tvals = tdvi_calloc(cap, sizeof(double), "flatten vals", err)) ||
+      !(ws->tb = tdvi_calloc((size_t)ws->nrow, sizeof(double), "flatten b", err))) {
+    free(ws->trows);
+    free(ws->tcols);
+    free(ws->tvals);
+    ws->trows = ws->tcols = NULL;
+    ws->tvals = NULL;
+    return TDV_ENOMEM;
+  }
+  return TDV_OK;
+}
+
+static void put(tdv_flatten_ws *ws, int32_t row, int32_t col, double v) {
+  ws->trows[ws->tnnz] = row;
+  ws->tcols[ws->tnnz] = col;
+  ws->tvals[ws->tnnz] = v;
+  ws->tnnz++;
+}
+
+/* J at (x, y) as triplets and b = -r: edge rows (u, -u), area rows
+ * sqrt(mu_A) dA, active anti-collapse rows -sqrt(w mu_A) dA. */
+static void build_rows(const tdv_mesh *m, const double *x, const double *y,
+                       const tdv_flatten_opts *o, tdv_flatten_ws *ws) {
+  const double sa = sqrt(o->mu_A), sr = sqrt(o->relu_weight * o->mu_A);
+  ws->tnnz = 0;
+  for (tdv_idx e = 0; e < m->ne; e++) {
+    const tdv_idx a = m->he_orig[2 * e], b = m->he_orig[2 * e + 1];
+    const double dx = x[a] - x[b], dy = y[a] - y[b];
+    const double l = sqrt(dx * dx + dy * dy), ux = dx / l, uy = dy / l;
+    put(ws, e, 2 * a, ux);
+    put(ws, e, 2 * a + 1, uy);
+    put(ws, e, 2 * b, -ux);
+    put(ws, e, 2 * b + 1, -uy);
+  }
+  for (tdv_idx f = 0; f < m->nf; f++) {
+    tdv_idx v[3], h[3];
+    double d[3][2];
+    const int32_t ra = ws->ne + f, rr = ws->ne + ws->nf + f;
+    face_corners(m, f, v, h);
+    (void)face_area(v, x, y, d);
+    for (int i = 0; i < 3; i++) {
+      put(ws, ra, 2 * v[i], sa * d[i][0]);
+      put(ws, ra, 2 * v[i] + 1, sa * d[i][1]);
+      if (ws->r[rr] > 0) {
+        put(ws, rr, 2 * v[i], -sr * d[i][0]);
+        put(ws, rr, 2 * v[i] + 1, -sr * d[i][1]);
+      }
+    }
+  }
+  for (int32_t i = 0; i < ws->nrow; i++) ws->tb[i] = -ws->r[i];
+}
+
+/* ---- damped Newton ------------------------------------------------------ */
 
 /* Common argument checks of energy and solve; *Lbar = mean target. */
 static tdv_status check_args(const tdv_mesh *m, const double *lbar,
@@ -322,58 +559,84 @@ tdv_status tdv_flatten_energy(const tdv_mesh *m, const double *lbar,
   tdv_status st = check_args(m, lbar, opt, ws, &Lbar, err);
   if (st != TDV_OK) return st;
   if (!E) return TDV_FAIL(err, TDV_EINVAL, "flatten: NULL energy");
-  if ((bad = evaluate(m, m->x, m->y, lbar, opt, ws, 0, ws->r, ws->g, &e)) !=
-      TDV_NONE)
+  if ((bad = evaluate(m, m->x, m->y, lbar, opt, ws, ws->r, ws->g, &e)) != TDV_NONE)
     return TDV_FAIL(err, TDV_EDEGEN, "flatten: edge %d has zero length", (int)bad);
   *E = e;
   if (grad) memcpy(grad, ws->g, (size_t)ws->ncol * sizeof *grad);
   return TDV_OK;
 }
 
-/* ---- Levenberg-Marquardt ------------------------------------------------ */
-
 static tdv_flatten_report make_report(const tdv_flatten_ws *ws, double E,
-                                      double gmax, int it) {
+                                      double gmax, int it, long cg) {
   tdv_flatten_report rep;
   double s = 0;
   for (tdv_idx e = 0; e < ws->ne; e++) s += ws->r[e] * ws->r[e];
   rep.iterations = it;
+  rep.linear_iterations = cg;
   rep.rms_edge = sqrt(s / ws->ne);
   rep.max_grad = gmax;
   rep.energy = E;
   return rep;
 }
 
-/* One damped Gauss-Newton trial from the iterate: solve for dx, evaluate
- * E there.  *accept says whether the step lowers E, or keeps it within its
- * round-off band while lowering max |grad|.  A trial through a zero-length
- * edge or with non-finite E is rejected (finite E implies finite positions:
- * every vertex is in a face, whose area residual would not be finite). */
+/* The relative residual asked of a multigrid solve at an iterate of
+ * max |grad| = gmax.  A Newton step solved to relative residual eta leaves
+ * a gradient of about eta gmax + C gmax^2 / Lbar, the second term from the
+ * nonlinearity; on the flattening's problems C ~ 0.3..10 (measured after
+ * time steps: 4.4e-2 -> 6.7e-4 -> 6.5e-6 -> 1.4e-10 at Lbar ~ 1), so
+ *     eta = FLATTEN_NEWTON_C gmax / Lbar
+ * keeps the convergence quadratic while solving little further than the
+ * nonlinearity lets the step get; 3 rather than 10 saves a fourth solve in
+ * one step of ten at 1.5e3 cells, and 1e-2 for opt->forcing, the cap that
+ * the first step of a time step meets, beats 3e-3 and 1e-3 (measured at
+ * 10^3, 1.5e3 and 10^4 cells).  Nor further than the stop test needs: eta
+ * >= FLATTEN_FORCING_MARGIN target / gmax (a 2-norm residual that small
+ * leaves a max-norm gradient below the target with a factor ~3..20 to
+ * spare, measured).  Against Eisenstat-Walker's choice 0.9 (|g_k| /
+ * |g_{k-1}|)^2, which reads the previous step's linear residual as
+ * nonlinearity, this saves ~20 % of the CG iterations (measured: 6.0
+ * instead of 7.9 a solve at 10^4 cells, the same number of solves). */
+#define FLATTEN_NEWTON_C 3.0
+#define FLATTEN_FORCING_MARGIN 0.5
+static double forcing_term(const tdv_flatten_opts *o, double target, double gmax,
+                           double Lbar) {
+  const double eta = fmax(FLATTEN_NEWTON_C * gmax / Lbar,
+                          FLATTEN_FORCING_MARGIN * target / gmax);
+  return fmin(eta, o->forcing);
+}
+
+/* One damped trial from the iterate: solve (H + lambda I) dx = -g (H the
+ * assembled one, which holds lambda, or J^T J), evaluate E there.  *accept says whether the step lowers E, or keeps it
+ * within its round-off band while lowering max |grad|.  A trial through a
+ * zero-length edge or with non-finite E is rejected (finite E implies finite
+ * positions: every vertex is in a face, whose area residual would not be
+ * finite).  *cg gets the CG iterations (0 for Cholesky). */
 static tdv_status trial(const tdv_mesh *m, const double *lbar,
                         const tdv_geom *geo, const tdv_flatten_opts *o,
-                        tdv_flatten_ws *ws, double lambda, double E, double gmax,
-                        double *Et, int *accept, tdv_err *err) {
+                        tdv_flatten_ws *ws, double lambda, double eta, double E,
+                        double gmax, double *Et, int *accept, int32_t *cg,
+                        tdv_err *err) {
   tdv_status st;
-  for (int32_t i = 0; i < ws->nrow; i++) ws->b[i] = -ws->r[i];
+  *cg = 0;
+  *accept = 0;
   if (o->solver == TDV_FLATTEN_CHOLESKY) {
-    st = geo->lsq_solve(ws->nrow, ws->ncol, ws->nnz, ws->rows, ws->cols,
-                        ws->vals, ws->b, lambda, ws->dx, err);
-  } else {
-    for (tdv_idx v = 0; v < ws->nv; v++) {
-      ws->xy[2 * v] = ws->x[v];
-      ws->xy[2 * v + 1] = ws->y[v];
-      ws->dx[2 * v] = ws->dx[2 * v + 1] = 0.0;
+    st = geo->lsq_solve(ws->nrow, ws->ncol, ws->tnnz, ws->trows, ws->tcols,
+                        ws->tvals, ws->tb, lambda, ws->dx, err);
+  } else { /* lambda is in the assembled H */
+    for (int32_t i = 0; i < ws->ncol; i++) {
+      ws->rhs[i] = -ws->g[i];
+      ws->dx[i] = 0.0;
     }
-    st = geo->lsq_cg(ws->nrow, ws->nv, ws->xy, ws->nnz, ws->rows, ws->cols,
-                     ws->vals, ws->b, lambda, o->forcing, o->cg_max_iter, ws->dx,
-                     NULL, err);
+    st = geo->spd_solve(ws->spd, ws->nv, ws->blk, ws->nbr, ws->vals, ws->xy,
+                        ws->rhs, ws->dx, eta, o->cg_max_iter, cg, err);
   }
   if (st != TDV_OK) return st;
+  if (o->solver == TDV_FLATTEN_MULTIGRID) remove_rigid(ws);
   for (tdv_idx v = 0; v < ws->nv; v++) {
     ws->tx[v] = ws->x[v] + ws->dx[2 * v];
     ws->ty[v] = ws->y[v] + ws->dx[2 * v + 1];
   }
-  *accept = evaluate(m, ws->tx, ws->ty, lbar, o, ws, 0, ws->rt, ws->gt, Et) ==
+  *accept = evaluate(m, ws->tx, ws->ty, lbar, o, ws, ws->rt, ws->gt, Et) ==
                 TDV_NONE &&
             isfinite(*Et) &&
             (*Et <= E ||
@@ -381,52 +644,114 @@ static tdv_status trial(const tdv_mesh *m, const double *lbar,
   return TDV_OK;
 }
 
+/* The solver the options ask for, ready: the table has it, and the
+ * multigrid's handle (kept in ws across calls) or the Jacobian's triplets
+ * exist. */
+static tdv_status prepare_solver(const tdv_geom *geo, const tdv_flatten_opts *o,
+                                 tdv_flatten_ws *ws, tdv_err *err) {
+  if (o->solver == TDV_FLATTEN_CHOLESKY) {
+    if (!geo || !geo->lsq_solve)
+      return TDV_FAIL(err, TDV_EINVAL, "flatten: geometry table lacks the "
+                      "cholesky solver");
+    return alloc_rows(ws, err);
+  }
+  if (!geo || !geo->spd_alloc || !geo->spd_free || !geo->spd_solve)
+    return TDV_FAIL(err, TDV_EINVAL, "flatten: geometry table lacks the "
+                    "multigrid solver");
+  if (ws->spd && ws->spd_alloc != geo->spd_alloc) { /* another bridge */
+    ws->spd_free(ws->spd);
+    ws->spd = NULL;
+  }
+  if (!ws->spd) {
+    if (!(ws->spd = geo->spd_alloc(err))) return TDV_ENOMEM;
+    ws->spd_alloc = geo->spd_alloc;
+    ws->spd_free = geo->spd_free;
+  }
+  return TDV_OK;
+}
+
+static void swap_ptr(double **a, double **b) {
+  double *t = *a;
+  *a = *b;
+  *b = t;
+}
+
 tdv_status tdv_flatten_solve(tdv_mesh *m, const double *lbar,
                              const tdv_geom *geo, const tdv_flatten_opts *o,
                              tdv_flatten_ws *ws, tdv_flatten_report *rep,
                              tdv_err *err) {
-  double Lbar, E, Et, gmax, xmax = 0, lambda;
-  int it = 0, done, accept;
+  double Lbar, E, Et, gmax, eta = 0, xmax = 0, lambda, damped = 0, target;
+  int it = 0, done, accept, fresh = 1, full = 1;
+  const int mg = o && o->solver == TDV_FLATTEN_MULTIGRID;
+  long cg_total = 0;
   tdv_flatten_report fin;
   tdv_idx bad;
   tdv_status st = check_args(m, lbar, o, ws, &Lbar, err);
   if (st != TDV_OK) return st;
-  if (!geo || !(o->solver == TDV_FLATTEN_CHOLESKY ? geo->lsq_solve != NULL
-                                                   : geo->lsq_cg != NULL))
-    return TDV_FAIL(err, TDV_EINVAL, "flatten: geometry table lacks the %s solver",
-                    o->solver == TDV_FLATTEN_CHOLESKY ? "cholesky" : "multigrid");
+  if ((st = prepare_solver(geo, o, ws, err)) != TDV_OK) return st;
   memcpy(ws->x, m->x, (size_t)m->nv * sizeof *ws->x);
   memcpy(ws->y, m->y, (size_t)m->nv * sizeof *ws->y);
   for (tdv_idx v = 0; v < m->nv; v++)
     xmax = fmax(xmax, fmax(fabs(m->x[v]), fabs(m->y[v])));
-  if ((bad = evaluate(m, ws->x, ws->y, lbar, o, ws, 1, ws->r, ws->g, &E)) !=
-      TDV_NONE)
+  if ((bad = evaluate(m, ws->x, ws->y, lbar, o, ws, ws->r, ws->g, &E)) != TDV_NONE)
     return TDV_FAIL(err, TDV_EDEGEN, "flatten: edge %d has zero length", (int)bad);
+  /* The topology is the mesh's, fixed during the call: one pattern; and
+   * the points of the multigrid's grids when it builds them. */
+  if (mg) {
+    build_pattern(m, ws);
+    for (tdv_idx v = 0; v < m->nv; v++) {
+      ws->xy[2 * v] = m->x[v];
+      ws->xy[2 * v + 1] = m->y[v];
+    }
+  }
   gmax = max_abs(ws->g, ws->ncol);
+  target = o->gtol * Lbar;
   lambda = o->damping;
-  done = gmax <= o->gtol * Lbar;
+  done = gmax <= target;
   while (!done && it < o->max_iter) {
-    st = trial(m, lbar, geo, o, ws, lambda, E, gmax, &Et, &accept, err);
+    int32_t cg;
+    if (fresh) { /* the model at a new iterate */
+      damped = mg ? fmax(lambda, rotation_shift(ws)) : lambda;
+      if (mg) assemble(m, ws->x, ws->y, lbar, o, full, damped, ws);
+      else build_rows(m, ws->x, ws->y, o, ws);
+      eta = forcing_term(o, target, gmax, Lbar);
+      fresh = 0;
+    } else if (mg) { /* after a rejected step: the same model, more damping */
+      const double d = fmax(lambda, rotation_shift(ws));
+      shift_diagonal(ws, d - damped);
+      damped = d;
+    }
+    st = trial(m, lbar, geo, o, ws, mg ? damped : lambda, eta, E, gmax, &Et, &accept,
+               &cg, err);
+    if (st == TDV_EDEGEN && mg && full) { /* negative curvature: Gauss-Newton */
+      full = 0;
+      fresh = 1;
+      continue;
+    }
     if (st != TDV_OK) return st;
     it++;
+    cg_total += cg;
     if (!accept) {
       lambda *= FLATTEN_DAMPING_FACTOR;
       continue;
     }
-    memcpy(ws->x, ws->tx, (size_t)m->nv * sizeof *ws->x);
-    memcpy(ws->y, ws->ty, (size_t)m->nv * sizeof *ws->y);
-    (void)evaluate(m, ws->x, ws->y, lbar, o, ws, 1, ws->r, ws->g, &E);
+    swap_ptr(&ws->x, &ws->tx);
+    swap_ptr(&ws->y, &ws->ty);
+    swap_ptr(&ws->r, &ws->rt);
+    swap_ptr(&ws->g, &ws->gt);
+    E = Et;
+    fresh = 1;
+    full = 1;
     gmax = max_abs(ws->g, ws->ncol);
     lambda = fmax(lambda / FLATTEN_DAMPING_FACTOR, o->damping);
-    done = gmax <= o->gtol * Lbar ||
-           max_abs(ws->dx, ws->ncol) <= o->xtol * (Lbar + xmax);
+    done = gmax <= target || max_abs(ws->dx, ws->ncol) <= o->xtol * (Lbar + xmax);
   }
-  fin = make_report(ws, E, gmax, it);
+  fin = make_report(ws, E, gmax, it, cg_total);
   if (rep) *rep = fin;
   if (!done)
     return TDV_FAIL(err, TDV_ENOCONV, "flatten: no convergence after %d solves: "
                     "max |grad| %.3g > %.3g, rms edge residual %.3g", it, gmax,
-                    o->gtol * Lbar, fin.rms_edge);
+                    target, fin.rms_edge);
   memcpy(m->x, ws->x, (size_t)m->nv * sizeof *m->x);
   memcpy(m->y, ws->y, (size_t)m->nv * sizeof *m->y);
   return TDV_OK;

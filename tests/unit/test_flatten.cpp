@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
@@ -74,10 +75,59 @@ tdv_status failing_solve(int32_t, int32_t, size_t, const int32_t *, const int32_
                          tdv_err *err) {
   return fail_bridge(err);
 }
-tdv_status failing_cg(int32_t, int32_t, const double *, size_t, const int32_t *,
-                      const int32_t *, const double *, const double *, double, double,
-                      int32_t, double *, int32_t *, tdv_err *err) {
+tdv_status failing_spd(tdv_spd *, int32_t, const int32_t *, const int32_t *,
+                       const double *, const double *, const double *, double *, double,
+                       int32_t, int32_t *, tdv_err *err) {
   return fail_bridge(err);
+}
+
+// Wrappers of the bridge's cached solver for the tests below: which table
+// allocated and freed handles, and a solve that reports negative curvature
+// (TDV_EDEGEN) on its first `degen_left` calls.
+struct spd_counts {
+  int alloc_a = 0, free_a = 0, alloc_b = 0, free_b = 0, degen_left = 0, solves = 0;
+} counts;
+tdv_geom real_geom() {
+  tdv_geom g;
+  tdv_geom_cgal(&g, TDV_PREDICATES_EXACT, TDV_CONSTRUCTIONS_EXACT);
+  return g;
+}
+tdv_spd *alloc_a(tdv_err *err) {
+  counts.alloc_a++;
+  return real_geom().spd_alloc(err);
+}
+void free_a(tdv_spd *h) {
+  counts.free_a += h != nullptr;
+  real_geom().spd_free(h);
+}
+tdv_spd *alloc_b(tdv_err *err) {
+  counts.alloc_b++;
+  return real_geom().spd_alloc(err);
+}
+void free_b(tdv_spd *h) {
+  counts.free_b += h != nullptr;
+  real_geom().spd_free(h);
+}
+tdv_spd *alloc_none(tdv_err *err) {
+  if (err) {
+    err->code = TDV_ENOMEM;
+    snprintf(err->msg, sizeof err->msg, "geom: out of memory");
+  }
+  return nullptr;
+}
+tdv_status degen_spd(tdv_spd *h, int32_t np, const int32_t *rp, const int32_t *c,
+                     const double *v, const double *xy, const double *b, double *x,
+                     double rtol, int32_t mi, int32_t *it, tdv_err *err) {
+  counts.solves++;
+  if (counts.degen_left > 0) {
+    counts.degen_left--;
+    if (err) {
+      err->code = TDV_EDEGEN;
+      snprintf(err->msg, sizeof err->msg, "geom: spd: matrix not positive definite");
+    }
+    return TDV_EDEGEN;
+  }
+  return real_geom().spd_solve(h, np, rp, c, v, xy, b, x, rtol, mi, it, err);
 }
 
 const tdv_flatten_solver solvers[2] = {TDV_FLATTEN_MULTIGRID, TDV_FLATTEN_CHOLESKY};
@@ -94,7 +144,7 @@ TEST_CASE("flatten defaults and option checks", "[unit][flatten]") {
   CHECK(o.relu_frac == 0.25);
   CHECK(o.gtol == 1e-10);
   CHECK(o.solver == TDV_FLATTEN_MULTIGRID);
-  CHECK(o.forcing == 1e-3);
+  CHECK(o.forcing == 1e-2);
   tdv_err err{};
   CHECK(tdv_flatten_opts_check(&o, &err) == TDV_OK);
   CHECK(tdv_flatten_opts_check(nullptr, &err) == TDV_EINVAL);
@@ -314,6 +364,12 @@ TEST_CASE("after a feedback step the solve converges to gtol and reports truly",
                             nullptr) == TDV_OK);
   CHECK(rep.iterations >= 1);
   CHECK(rep.iterations <= 8);
+  if (sv == TDV_FLATTEN_MULTIGRID) {
+    CHECK(rep.iterations <= 3);  // Newton: quadratic convergence
+    CHECK(rep.linear_iterations >= rep.iterations);
+  } else {
+    CHECK(rep.linear_iterations == 0);
+  }
   CHECK(rep.max_grad <= o.gtol * Lbar);
   // The report against values recomputed from the returned positions.
   std::vector<double> g(2 * m->nv);
@@ -361,7 +417,7 @@ TEST_CASE("flatten failures leave the positions untouched", "[unit][flatten]") {
   SECTION("the bridge fails: its status is passed on") {
     tdv_geom bad = geo;
     bad.lsq_solve = failing_solve;
-    bad.lsq_cg = failing_cg;
+    bad.spd_solve = failing_spd;
     for (tdv_flatten_solver sv : solvers) {
       o.solver = sv;
       CHECK(tdv_flatten_solve(m.get(), lbar.data(), &bad, &o, ws.get(), &rep, &err) ==
@@ -380,7 +436,7 @@ TEST_CASE("flatten failures leave the positions untouched", "[unit][flatten]") {
     o.forcing = 1e-12;
     CHECK(tdv_flatten_solve(big.get(), bl.data(), &geo, &o, bws.get(), &rep, &err) ==
           TDV_ENOCONV);
-    CHECK(std::string(err.msg).find("lsq_cg") != std::string::npos);
+    CHECK(std::string(err.msg).find("spd: residual") != std::string::npos);
     CHECK(same_positions(big.get(), bx, by));
   }
   SECTION("a zero-length edge: TDV_EDEGEN naming it") {
@@ -399,7 +455,7 @@ TEST_CASE("flatten failures leave the positions untouched", "[unit][flatten]") {
   SECTION("bad arguments: TDV_EINVAL") {
     tdv_geom none = geo;
     none.lsq_solve = nullptr;
-    none.lsq_cg = nullptr;
+    none.spd_solve = nullptr;
     for (tdv_flatten_solver sv : solvers) {
       o.solver = sv;
       CHECK(tdv_flatten_solve(m.get(), lbar.data(), &none, &o, ws.get(), &rep, &err) ==
@@ -427,6 +483,154 @@ TEST_CASE("flatten failures leave the positions untouched", "[unit][flatten]") {
           TDV_EINVAL);
   }
   CHECK(same_positions(m.get(), x, y));
+}
+
+TEST_CASE("the cached solver across time steps: as a fresh one and as Cholesky",
+          "[unit][flatten]") {
+  // Four feedback steps on a 16 x 16 patch (256 vertices: a multigrid of
+  // two levels).  Each step's targets are flattened three times from the
+  // same start: with the workspace that keeps its solver from step to step,
+  // with a fresh workspace, and with Cholesky.  All reach the same
+  // minimiser within the bound of the solver comparison above (~gtol /
+  // (smallest eigenvalue ~1/N) ~ 1e-8), and the multigrid path keeps the
+  // centroid of the warm start (its steps carry no translation).
+  tdvt::mesh_ptr m = noisy_lattice(16, 16, 1.0, 0.1);
+  REQUIRE(m);
+  fields_ptr f(tdv_fields_alloc(2 * m->ne, nullptr));
+  tdv_fields_set_geometric(f.get(), m.get());
+  tdv_tension_opts to = tdv_tension_opts_default();
+  tdv_geom geo = tdvt::exact_geom();
+  tdv_flatten_opts o = tdv_flatten_opts_default(), oc = o;
+  oc.solver = TDV_FLATTEN_CHOLESKY;
+  ws_ptr kept = make_ws(m.get());
+  std::vector<double> lbar(m->ne);
+  for (int step = 0; step < 4; step++) {
+    INFO("step " << step);
+    REQUIRE(tdv_tension_step(m.get(), f.get(), &to, nullptr) == TDV_OK);
+    REQUIRE(tdv_flatten_targets(m.get(), f.get(), lbar.data(), nullptr) == TDV_OK);
+    const std::vector<double> x0(m->x, m->x + m->nv), y0(m->y, m->y + m->nv);
+    std::vector<double> res[3][2];
+    for (int k = 0; k < 3; k++) {
+      std::copy(x0.begin(), x0.end(), m->x);
+      std::copy(y0.begin(), y0.end(), m->y);
+      ws_ptr fresh = make_ws(m.get());
+      tdv_flatten_report rep{};
+      REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &geo, k == 2 ? &oc : &o,
+                                k == 0 ? kept.get() : fresh.get(), &rep,
+                                nullptr) == TDV_OK);
+      if (k < 2) CHECK(rep.iterations <= 4);
+      res[k][0].assign(m->x, m->x + m->nv);
+      res[k][1].assign(m->y, m->y + m->nv);
+    }
+    double cx0 = 0, cy0 = 0, cx = 0, cy = 0;
+    for (tdv_idx v = 0; v < m->nv; v++) {
+      for (int k = 1; k < 3; k++) {
+        CHECK(res[0][0][v] == Approx(res[k][0][v]).margin(1e-8));
+        CHECK(res[0][1][v] == Approx(res[k][1][v]).margin(1e-8));
+      }
+      cx0 += x0[v];
+      cy0 += y0[v];
+      cx += res[0][0][v];
+      cy += res[0][1][v];
+    }
+    CHECK(cx / m->nv == Approx(cx0 / m->nv).margin(1e-13));
+    CHECK(cy / m->nv == Approx(cy0 / m->nv).margin(1e-13));
+    std::copy(res[0][0].begin(), res[0][0].end(), m->x);  // go on from the kept
+    std::copy(res[0][1].begin(), res[0][1].end(), m->y);
+    REQUIRE(tdv_flatten_relax(m.get(), f.get(), 400.0, to.dt, nullptr) == TDV_OK);
+  }
+}
+
+TEST_CASE("flatten: the solver's handle, its table, and negative curvature",
+          "[unit][flatten]") {
+  tdvt::mesh_ptr m = noisy_lattice(16, 16, 1.0, 0.1);
+  REQUIRE(m);
+  std::vector<double> lbar(m->ne);
+  for (tdv_idx e = 0; e < m->ne; e++) lbar[e] = 1.0 + 0.02 * wobble(e);
+  const std::vector<double> x0(m->x, m->x + m->nv), y0(m->y, m->y + m->nv);
+  auto reset = [&]() {
+    std::copy(x0.begin(), x0.end(), m->x);
+    std::copy(y0.begin(), y0.end(), m->y);
+  };
+  tdv_flatten_opts o = tdv_flatten_opts_default();
+  tdv_flatten_report rep{};
+  tdv_err err{};
+  counts = spd_counts();
+  tdv_geom ga = tdvt::exact_geom(), gb = ga;
+  ga.spd_alloc = alloc_a;
+  ga.spd_free = free_a;
+  gb.spd_alloc = alloc_b;
+  gb.spd_free = free_b;
+  SECTION("allocated once per table, freed through the table that allocated it") {
+    ws_ptr ws = make_ws(m.get());
+    REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &ga, &o, ws.get(), &rep, &err) ==
+            TDV_OK);
+    reset();
+    REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &ga, &o, ws.get(), &rep, &err) ==
+            TDV_OK);
+    CHECK(counts.alloc_a == 1);
+    reset();
+    REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &gb, &o, ws.get(), &rep, &err) ==
+            TDV_OK);
+    CHECK(counts.free_a == 1);
+    CHECK(counts.alloc_b == 1);
+    ws.reset();
+    CHECK(counts.free_b == 1);
+  }
+  SECTION("Cholesky needs no handle") {
+    tdv_geom none = tdvt::exact_geom();
+    none.spd_alloc = nullptr;
+    none.spd_free = nullptr;
+    none.spd_solve = nullptr;
+    o.solver = TDV_FLATTEN_CHOLESKY;
+    ws_ptr ws = make_ws(m.get());
+    CHECK(tdv_flatten_solve(m.get(), lbar.data(), &none, &o, ws.get(), &rep, &err) ==
+          TDV_OK);
+    o.solver = TDV_FLATTEN_MULTIGRID;
+    reset();
+    CHECK(tdv_flatten_solve(m.get(), lbar.data(), &none, &o, ws.get(), &rep, &err) ==
+          TDV_EINVAL);
+    CHECK(std::string(err.msg).find("multigrid") != std::string::npos);
+  }
+  SECTION("no memory for the handle: TDV_ENOMEM, positions untouched") {
+    tdv_geom g = tdvt::exact_geom();
+    g.spd_alloc = alloc_none;
+    ws_ptr ws = make_ws(m.get());
+    CHECK(tdv_flatten_solve(m.get(), lbar.data(), &g, &o, ws.get(), &rep, &err) ==
+          TDV_ENOMEM);
+    CHECK(same_positions(m.get(), x0, y0));
+  }
+  SECTION("negative curvature: that iterate falls back to Gauss-Newton") {
+    // The reference: the undisturbed Newton solve.
+    ws_ptr ws = make_ws(m.get());
+    tdv_geom g = tdvt::exact_geom();
+    REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &g, &o, ws.get(), &rep, &err) ==
+            TDV_OK);
+    const int newton_its = rep.iterations;
+    const std::vector<double> xr(m->x, m->x + m->nv), yr(m->y, m->y + m->nv);
+    // The first solve reports TDV_EDEGEN: the same iterate is solved again
+    // in its Gauss-Newton form, and the solve still converges to the same
+    // minimiser.
+    reset();
+    g.spd_solve = degen_spd;
+    counts.degen_left = 1;
+    ws_ptr ws2 = make_ws(m.get());
+    REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &g, &o, ws2.get(), &rep, &err) ==
+            TDV_OK);
+    CHECK(counts.solves == rep.iterations + 1);  // the refused solve is no iteration
+    CHECK(rep.iterations >= newton_its);
+    for (tdv_idx v = 0; v < m->nv; v++) {
+      CHECK(m->x[v] == Approx(xr[v]).margin(1e-8));
+      CHECK(m->y[v] == Approx(yr[v]).margin(1e-8));
+    }
+    // Gauss-Newton refused too: TDV_EDEGEN, positions untouched.
+    reset();
+    counts.degen_left = 2;
+    CHECK(tdv_flatten_solve(m.get(), lbar.data(), &g, &o, ws2.get(), &rep, &err) ==
+          TDV_EDEGEN);
+    CHECK(std::string(err.msg).find("not positive definite") != std::string::npos);
+    CHECK(same_positions(m.get(), x0, y0));
+  }
 }
 
 TEST_CASE("relax: exact exponential, +inf the exact reset, Tp untouched",

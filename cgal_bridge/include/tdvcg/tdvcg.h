@@ -3,13 +3,15 @@
  *
  * Exact predicates (CGAL's filtered exact kernel), circumcentres (double, or
  * exact then rounded once), Delaunay triangulations of point sets in
- * canonical order, and sparse damped least squares (Eigen).  The bridge
- * knows points (double x, y), ids (int32_t), triangles and sparse matrices
- * given as triplets; it knows nothing of tensions, time or files.
+ * canonical order, sparse damped least squares (Eigen), and a cached
+ * multigrid-preconditioned solver of sparse SPD systems.  The bridge knows
+ * points (double x, y), ids (int32_t), triangles and sparse matrices given
+ * as triplets or block CSR; it knows nothing of tensions, time or files.
  *
  * Every function is noexcept: C++ exceptions are caught inside and become a
- * tdvcg_status with a message.  The bridge is stateless and thread-safe, and
- * keeps no pointer to caller memory.  Valid C11 and C++17.
+ * tdvcg_status with a message.  The bridge is thread-safe and keeps no
+ * pointer to caller memory; its one state is the caller-owned tdvcg_spd
+ * handle (see there).  Valid C11 and C++17.
  */
 #ifndef TDVCG_H
 #define TDVCG_H
@@ -30,7 +32,8 @@ typedef enum tdvcg_status {
   TDVCG_EINVAL = 1,      /* bad argument (NULL, negative size, non-finite) */
   TDVCG_ENOMEM = 2,      /* allocation failed */
   TDVCG_ECAPACITY = 3,   /* output buffer too small; the needed size is reported */
-  TDVCG_EDEGENERATE = 4, /* collinear triangle, duplicate points, < 3 points */
+  TDVCG_EDEGENERATE = 4, /* collinear triangle, duplicate points, < 3 points;
+                            a matrix found not positive definite */
   TDVCG_ENOCONV = 5,     /* the linear solve failed (Eigen info() != Success) */
   TDVCG_EINTERNAL = 6    /* a C++ or CGAL exception; its what() is kept */
 } tdvcg_status;
@@ -117,24 +120,64 @@ tdvcg_status tdvcg_lsq_solve(int32_t m, int32_t n, size_t nnz,
                              double damping, double *x,
                              tdvcg_error *err) TDVCG_NOEXCEPT;
 
-/** The same damped least squares, n = 2 np unknowns whose column pairs
- *  (2i, 2i+1) belong to point i at xy[2i], xy[2i+1] (the x, y unknowns of a
- *  mesh vertex), by conjugate gradients on the normal equations
- *  (A^T A + damping I) x = A^T b, preconditioned by a geometric multigrid
- *  V-cycle on regular grids over the points (lsq_cg.cpp).  x[n] holds the
- *  initial guess on entry and the solution on return; the iteration stops
- *  when |A^T b - (A^T A + damping I) x| <= rtol |A^T b|.  *iterations (may
- *  be NULL) gets the CG iterations done.  O(n) per iteration.
- *  Errors: TDVCG_EINVAL (bad sizes, index out of range, non-finite input or
- *  guess, damping not > 0, rtol not in (0, 1), max_iter < 0),
- *  TDVCG_ENOCONV (max_iter iterations without reaching rtol, a failed
- *  coarsest factorisation, or a non-finite result).  x untouched on
- *  failure. */
-tdvcg_status tdvcg_lsq_cg(int32_t m, int32_t np, const double *xy, size_t nnz,
-                          const int32_t *rows, const int32_t *cols,
-                          const double *vals, const double *b, double damping,
-                          double rtol, int32_t max_iter, double *x,
-                          int32_t *iterations, tdvcg_error *err) TDVCG_NOEXCEPT;
+/* ------------------------------------------------- cached SPD solver handle
+ * tdvcg_spd is the one stateful object of the bridge, a deliberate extension
+ * of "stateless" (STYLE §7): a multigrid hierarchy costs about ten CG
+ * iterations to build, and was rebuilt on every call (75 % of the
+ * flattening's time), while the flattening solves a slowly changing matrix
+ * thousands of times.  The caller allocates the handle here, owns it, and frees it here
+ * (nothing crosses the allocator line); all state lives in the handle, none
+ * is global, so the bridge stays thread-safe with one handle per thread.
+ * The handle keeps no pointer to caller memory between calls.  What it does
+ * with a call (reuse or rebuild) depends only on the sequence of calls made
+ * on it, so a repeated sequence gives bit-identical results.
+ */
+typedef struct tdvcg_spd tdvcg_spd;
+
+/** A new solver with no hierarchy; NULL on TDVCG_ENOMEM (err filled). */
+tdvcg_spd *tdvcg_spd_alloc(tdvcg_error *err) TDVCG_NOEXCEPT;
+
+/** Free; NULL is a no-op. */
+void tdvcg_spd_free(tdvcg_spd *s) TDVCG_NOEXCEPT;
+
+/** Solve K x = b for a symmetric positive definite K of 2x2 blocks, block
+ *  i belonging to point i at xy[2i], xy[2i+1] (the x, y unknowns of a mesh
+ *  vertex), by conjugate gradients preconditioned by a geometric multigrid
+ *  V-cycle on regular grids over the points (spd.cpp).  K is block CSR
+ *  with both triangles stored: block row i holds block columns
+ *  cols[row_ptr[i] .. row_ptr[i+1]-1], strictly increasing, the diagonal
+ *  among them, block k being vals[4k..4k+3] = (xx, xy, yx, yy); row_ptr[0]
+ *  = 0; block (j, i) must be the exact transpose of block (i, j).  b and
+ *  x are [2 np], interleaved; x holds the initial guess on entry and the
+ *  solution on return; the iteration stops when |b - K x| <= rtol |b|
+ *  (2-norms).  *iterations (may be NULL) gets the CG iterations done.
+ *  Reuse: the hierarchy (grids from xy, coarse Galerkin operators, the
+ *  coarsest factorisation) is built from the K and xy of one call and then
+ *  reused, as a preconditioner only: CG and the finest smoother always use
+ *  the K of the call, so a stale hierarchy costs iterations, never
+ *  accuracy.  It is rebuilt when np changes, every 32 solves, after a
+ *  failed solve, and after a slow one (residual falling by less than 1/2
+ *  per iteration and than the square root of the first solve's rate after
+ *  the build), but not for a changed pattern alone: a Galerkin hierarchy
+ *  of one SPD matrix preconditions a nearby one of another pattern as
+ *  well (the flattening's T1 flips change a few rows in most time steps;
+ *  rebuilding for them cost 20-30 % more time for 3-11 % fewer
+ *  iterations at 10^3..10^4 cells, measured).  tdvcg_spd_setups counts the builds.
+ *  Cost: O(np) per iteration; a build costs about ten iterations.
+ *  Errors (x untouched): TDVCG_EINVAL (NULL, np < 1, a malformed or
+ *  non-symmetric K, non-finite input or guess, rtol not in (0, 1),
+ *  max_iter < 0; the handle is unchanged), TDVCG_EDEGENERATE (K, a coarse
+ *  operator or the preconditioner found not positive definite),
+ *  TDVCG_ENOCONV (max_iter iterations without reaching rtol, a non-finite
+ *  result), TDVCG_ENOMEM. */
+tdvcg_status tdvcg_spd_solve(tdvcg_spd *s, int32_t np, const int32_t *row_ptr,
+                             const int32_t *cols, const double *vals,
+                             const double *xy, const double *b, double *x,
+                             double rtol, int32_t max_iter, int32_t *iterations,
+                             tdvcg_error *err) TDVCG_NOEXCEPT;
+
+/** Hierarchies built by s so far (0 for NULL). */
+int64_t tdvcg_spd_setups(const tdvcg_spd *s) TDVCG_NOEXCEPT;
 
 #ifdef __cplusplus
 }

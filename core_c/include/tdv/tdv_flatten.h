@@ -12,13 +12,15 @@
  * f, w = relu_weight (100) and c = relu_frac (1/4).  The area pull fixes the
  * global scale and the relu keeps triangles from collapsing or inverting;
  * E is invariant under rigid motions, which nothing pins (the gauge stage,
- * tdv_gauge.h, removes drift).  Minimised by Levenberg-Marquardt on the
- * residual vector r = (edge residuals, sqrt(mu_A)(A_f - A0),
- * sqrt(w mu_A) relu(c A0 - A_f)), E = |r|^2 / 2, each linear step solved
- * by the bridge on the sparse Jacobian (geo->lsq_cg, multigrid-preconditioned
- * CG, by default; geo->lsq_solve, sparse Cholesky, on request); the damping
- * also removes the rigid-motion null space of J^T J.  Builds J and r; the
- * bridge solves.
+ * tdv_gauge.h, removes drift).  With the residual vector r = (edge
+ * residuals, sqrt(mu_A)(A_f - A0), sqrt(w mu_A) relu(c A0 - A_f)),
+ * E = |r|^2 / 2, minimised by damped (Levenberg-Marquardt) iterations
+ * whose linear steps the bridge solves: Newton steps on the exact Hessian
+ * H by multigrid-preconditioned CG, through a solver handle that the
+ * workspace keeps across calls (geo->spd_*, default), or Gauss-Newton
+ * steps on the sparse Jacobian J by sparse Cholesky (geo->lsq_solve, on
+ * request, the oracle); the damping also removes the rigid-motion null
+ * space.  Builds H or J and r; the bridge solves.
  */
 #ifndef TDV_FLATTEN_H
 #define TDV_FLATTEN_H
@@ -27,12 +29,15 @@
 #include "tdv_geom.h"
 #include "tdv_mesh.h"
 
-/** How each linear least-squares step is solved. */
+/** How each linear step is solved. */
 typedef enum tdv_flatten_solver {
-  /* geo->lsq_cg: conjugate gradients preconditioned by geometric multigrid,
-   * to relative residual `forcing`; O(n) per iteration (default). */
+  /* Newton steps by geo->spd_solve: conjugate gradients preconditioned by
+   * geometric multigrid, to an adaptive relative residual <= `forcing`;
+   * O(n) per iteration; the hierarchy is cached in the workspace
+   * (default). */
   TDV_FLATTEN_MULTIGRID = 0,
-  /* geo->lsq_solve: sparse Cholesky, exact; O(n^1.5) on planar meshes. */
+  /* Gauss-Newton steps by geo->lsq_solve: sparse Cholesky of J^T J, exact;
+   * O(n^1.5) on planar meshes. */
   TDV_FLATTEN_CHOLESKY = 1
 } tdv_flatten_solver;
 
@@ -51,8 +56,9 @@ typedef struct tdv_flatten_opts {
                          default 1e-9 */
   int max_iter;       /* linear solves allowed, >= 1; default 50 */
   tdv_flatten_solver solver; /* default TDV_FLATTEN_MULTIGRID */
-  double forcing;     /* multigrid: relative residual of each linear solve,
-                         in (0, 1); default 1e-3 (see flatten.c) */
+  double forcing;     /* multigrid: largest relative residual of a linear
+                         solve and that of the first, in (0, 1); later ones
+                         follow the convergence (flatten.c); default 1e-2 */
   int cg_max_iter;    /* multigrid: CG iterations per solve, >= 1; 200 */
 } tdv_flatten_opts;
 
@@ -66,21 +72,29 @@ tdv_status tdv_flatten_opts_check(const tdv_flatten_opts *opt, tdv_err *err);
  *  failure, at the best positions it reached, which are not committed). */
 typedef struct tdv_flatten_report {
   int iterations;   /* linear solves performed (0: already converged) */
+  long linear_iterations; /* CG iterations over all solves (0: Cholesky) */
   double rms_edge;  /* sqrt(mean_e r_e^2), r_e = |t_a - t_b| - lbar_e */
   double max_grad;  /* max_i |dE/dx_i| */
   double energy;    /* E */
 } tdv_flatten_report;
 
-/** Workspace for meshes of nv vertices, ne edges and nf faces: the Jacobian
- *  triplets, residuals and trial positions, allocated once.  Opaque. */
+/** Workspace for meshes of nv vertices, ne edges and nf faces: residuals,
+ *  gradients, trial positions and the Hessian's blocks, allocated once; the
+ *  Jacobian's triplets at the first Cholesky solve; and the bridge's solver
+ *  handle at the first multigrid solve, through that call's geo->spd_alloc
+ *  (a later call with a table of another spd_alloc frees it and allocates
+ *  anew).  The handle keeps the multigrid hierarchy from call to call, so a
+ *  solve depends on the sequence of solves done with ws before it (within
+ *  its tolerances; the same sequence gives the same bits).  Opaque. */
 typedef struct tdv_flatten_ws tdv_flatten_ws;
 
 /** Allocate; NULL with err filled (TDV_EINVAL for counts < 1 or too large
- *  for int32 triplet indices, TDV_ENOMEM).  O(nv + ne + nf) memory. */
+ *  for int32 indices, TDV_ENOMEM).  O(nv + ne + nf) memory. */
 tdv_flatten_ws *tdv_flatten_ws_alloc(tdv_idx nv, tdv_idx ne, tdv_idx nf,
                                      tdv_err *err);
 
-/** Free; NULL is a no-op. */
+/** Free, the solver handle included (through the table that allocated it,
+ *  which must still be valid); NULL is a no-op. */
 void tdv_flatten_ws_free(tdv_flatten_ws *ws);
 
 /** Targets of the flattening: lbar[e] = (T[2e] + T[2e+1]) / 2 for every
@@ -102,25 +116,34 @@ tdv_status tdv_flatten_energy(const tdv_mesh *m, const double *lbar,
                               tdv_err *err);
 
 /** Minimise E over the positions of m, warm-started from them, and write
- *  the minimiser into m->x, m->y.  Each iteration solves
- *      dx = argmin |J dx + r|^2 + lambda |dx|^2
- *  with geo->lsq_cg (solver multigrid: from dx = 0 to relative residual
- *  opt->forcing) or geo->lsq_solve (solver cholesky).  A step is accepted
- *  when E does not increase, or stays within its round-off band while
- *  max |grad| decreases; lambda then shrinks tenfold down to opt->damping,
- *  else grows tenfold.  Stops on max |grad| <= gtol Lbar (checked before
- *  the first solve, so compatible targets cost no solve) or on an accepted
- *  step below xtol.  rep (may be NULL) gets the report.
+ *  the minimiser into m->x, m->y.  Each iteration solves, from dx = 0,
+ *      (H + lambda I) dx = -g   (solver multigrid: geo->spd_solve, H the
+ *                                Hessian, to the relative residual that the
+ *                                convergence needs, at most opt->forcing),
+ *      min |J dx + r|^2 + lambda |dx|^2   (solver cholesky: geo->lsq_solve).
+ *  A step is accepted when E does not increase, or stays within its
+ *  round-off band while max |grad| decreases; lambda then shrinks tenfold
+ *  down to opt->damping, else grows tenfold.  Newton steps raise lambda
+ *  above the rotation's curvature when it is negative, and fall back to
+ *  J^T J at an iterate where the solver finds H not positive definite.
+ *  Stops on max |grad| <= gtol Lbar (checked before the first solve, so
+ *  compatible targets cost no solve) or on an accepted step below xtol.
+ *  rep (may be NULL) gets the report.
  *  Errors: TDV_EINVAL (NULL, bad opt, geo without the chosen solver, sizes
  *  differ from ws, bad target), TDV_EDEGEN (a zero-length edge at the
- *  start), TDV_ENOCONV (max_iter solves without convergence; the message
- *  names the count, max |grad| and the RMS edge residual; or a linear
- *  solve that did not converge), and any other status of the solver.
+ *  start, or a system that the solver finds not positive definite even in
+ *  its Gauss-Newton form), TDV_ENOCONV (max_iter solves without
+ *  convergence; the message names the count, max |grad| and the RMS edge
+ *  residual; or a linear solve that did not converge), TDV_ENOMEM (the
+ *  solver's handle or the triplets), and any other status of the solver.
  *  Positions are committed only on success: on failure m is unchanged
  *  (accepted iterates always have finite energy, hence finite positions:
- *  every vertex is in a face).  Cost: O(ne + nf) per iteration plus the
- *  linear solve (multigrid: O(n) per CG iteration; Cholesky O(n^1.5)).
- *  Deterministic: arithmetic in id order, no tie-breaks. */
+ *  every vertex is in a face); ws stays usable.
+ *  Cost: O(ne + nf) per iteration plus the linear solve (multigrid: O(n)
+ *  per CG iteration, 2-4 solves after a time step, the hierarchy rebuilt
+ *  every ~10 calls; Cholesky O(n^1.5)).  Deterministic: arithmetic in id
+ *  order, no tie-breaks; a multigrid solve also depends on the solves that
+ *  ws did before (see tdv_flatten_ws). */
 tdv_status tdv_flatten_solve(tdv_mesh *m, const double *lbar /* [ne] */,
                              const tdv_geom *geo, const tdv_flatten_opts *opt,
                              tdv_flatten_ws *ws, tdv_flatten_report *rep,

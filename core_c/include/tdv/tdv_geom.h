@@ -26,6 +26,10 @@ typedef enum tdv_constructions {
   TDV_CONSTRUCTIONS_EXACT = 1   /* exact, rounded once */
 } tdv_constructions;
 
+/** Opaque state of a cached linear solver, allocated and freed through the
+ *  table's spd_alloc / spd_free. */
+typedef struct tdv_spd tdv_spd;
+
 typedef struct tdv_geom {
   tdv_predicates predicates;
   tdv_constructions constructions;
@@ -55,17 +59,28 @@ typedef struct tdv_geom {
                           const double *vals, const double *b, double damping,
                           double *x, tdv_err *err);
 
-  /** The same x[2 np] for A whose column pairs (2i, 2i+1) belong to point i
-   *  at xy[2i], xy[2i+1], by conjugate gradients preconditioned by
-   *  geometric multigrid; damping > 0; x holds the initial guess on entry;
-   *  stops at relative normal-equation residual rtol (0 < rtol < 1), else
-   *  TDV_ENOCONV after max_iter iterations (x untouched).  *iterations may
-   *  be NULL. */
-  tdv_status (*lsq_cg)(int32_t m, int32_t np, const double *xy, size_t nnz,
-                       const int32_t *rows, const int32_t *cols,
-                       const double *vals, const double *b, double damping,
-                       double rtol, int32_t max_iter, double *x,
-                       int32_t *iterations, tdv_err *err);
+  /** Cached solver of sparse symmetric positive definite systems (the
+   *  bridge's tdvcg_spd): a caller-owned handle that keeps a multigrid
+   *  hierarchy between solves.  spd_alloc: NULL on TDV_ENOMEM; spd_free:
+   *  NULL is a no-op. */
+  tdv_spd *(*spd_alloc)(tdv_err *err);
+  void (*spd_free)(tdv_spd *s);
+
+  /** Solve K x = b, K symmetric positive definite of 2x2 blocks (block i
+   *  for point i at xy[2i], xy[2i+1]) in block CSR with both triangles
+   *  stored: block row i holds block columns cols[row_ptr[i]..row_ptr[i+1]-1]
+   *  ascending, the diagonal among them, block k = vals[4k..4k+3] = (xx,
+   *  xy, yx, yy); b, x [2 np]; x holds the initial guess on entry; stops at
+   *  |b - K x| <= rtol |b| (0 < rtol < 1), else TDV_ENOCONV after max_iter
+   *  iterations; TDV_EDEGEN when K is found not positive definite;
+   *  TDV_EINVAL for a malformed or non-symmetric K; x untouched on failure.
+   *  *iterations may be NULL.  When the hierarchy is reused or rebuilt:
+   *  tdvcg.h. */
+  tdv_status (*spd_solve)(tdv_spd *s, int32_t np, const int32_t *row_ptr,
+                          const int32_t *cols, const double *vals,
+                          const double *xy, const double *b, double *x,
+                          double rtol, int32_t max_iter, int32_t *iterations,
+                          tdv_err *err);
 } tdv_geom;
 
 /** Fill *g with the bridge's functions for the given modes.  Defined in
