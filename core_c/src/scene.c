@@ -67,7 +67,7 @@ static const tdv_ini_key keys[] = {
     {"flatten", "gtol", TDV_INI_DOUBLE, OFF(gtol), 1e-15, 1, NULL, 0,
      "convergence: max |gradient| of the flattening energy"},
     {"flatten", "max_iter", TDV_INI_INT, OFF(max_iter), 1, 100000, NULL, 0,
-     "Gauss-Newton iterations before the run fails"},
+     "Newton solves before the run fails"},
     {"geometry", "predicates", TDV_INI_CHOICE, OFF(predicates), 0, 0, predicate_modes, 0,
      "exact | naive (plain doubles, not robust)"},
     {"geometry", "constructions", TDV_INI_CHOICE, OFF(constructions), 0, 0, construction_modes, 0,

@@ -38,7 +38,7 @@ typedef struct tdv_sim_row {
   double aspect_ratio;     /* second-moment aspect ratio relative to t = 0 */
   tdv_idx bowties;         /* interior edges violating Delaunay after the step */
   double flatten_residual; /* RMS edge residual of the last flattening */
-  int flatten_iterations;  /* its Gauss-Newton iterations */
+  int flatten_iterations;  /* its Newton solves */
   tdv_idx t1_refused;      /* flips the mesh refused since the previous row */
 } tdv_sim_row;
 
