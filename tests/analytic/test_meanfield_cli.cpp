@@ -2,6 +2,7 @@
 // their columns, exit status 2 naming file:line on bad input, --from-run
 // against a run's series.csv, byte-identical ensemble output (DESIGN §3, §6).
 #include "meanfield_testing.h"
+#include "program.h"
 
 #include <sys/wait.h>
 
@@ -29,12 +30,7 @@ result meanfield(const std::string &args) {
   return r;
 }
 
-std::string slurp(const std::string &path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using tdvt::slurp;
 
 std::vector<std::string> lines(const std::string &text) {
   std::vector<std::string> out;

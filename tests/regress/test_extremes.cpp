@@ -39,6 +39,7 @@ extern "C" {
 #include "tdv/tdv_voronoi.h"
 }
 #include "mesh_fixtures.h"
+#include "program.h"
 
 namespace fs = std::filesystem;
 
@@ -130,13 +131,6 @@ void exact_range(const tdv_mesh *m, int *k_lo, int *k_hi) {
 
 // ---- files and the program -----------------------------------------------
 
-std::string slurp(const std::string &path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // A fresh scratch directory of this file's tests (one per test case, so
 // ctest -j runs them side by side).
 std::string scratch(const std::string &name) {
@@ -146,20 +140,9 @@ std::string scratch(const std::string &name) {
   return p.string();
 }
 
-struct run_result {
-  int status;
-  std::string out, err;
-};
-
-run_result run_tdv(const std::string &binary, const std::string &args, const std::string &dir) {
-  std::string out = dir + "/stdout.txt", err = dir + "/stderr.txt";
-  std::string cmd = "'" + binary + "' " + args + " >'" + out + "' 2>'" + err + "'";
-  int rc = std::system(cmd.c_str());
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
-}
-run_result run_tdv(const std::string &args, const std::string &dir) {
-  return run_tdv(TDV_BINARY, args, dir);
-}
+using tdvt::run_result;
+using tdvt::run_tdv;
+using tdvt::slurp;
 
 // Write mesh m with tensions f as a final.mesh (exact circumcentres).
 void write_mesh(const std::string &path, const tdv_mesh *m, const tdv_fields *f) {

@@ -22,6 +22,7 @@ extern "C" {
 #include "tdv/tdv_geom.h"
 #include "tdv/tdv_kite.h"
 }
+#include "program.h"
 
 namespace fs = std::filesystem;
 
@@ -60,25 +61,11 @@ tdv_kite_result evaluate(const std::string &name, tdv_kite *k = nullptr) {
   return r;
 }
 
-std::string slurp(const fs::path &p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Run the program with args; stdout and stderr into strings.
-struct run_result {
-  int status;
-  std::string out, err;
-};
+using tdvt::run_result;
+using tdvt::slurp;
 
 run_result run_tdv(const std::string &args, const fs::path &tmp) {
-  fs::path o = tmp / "stdout.txt", e = tmp / "stderr.txt";
-  std::string cmd = std::string("'") + TDV_BINARY + "' " + args + " > '" +
-                    o.string() + "' 2> '" + e.string() + "'";
-  int raw = std::system(cmd.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(o), slurp(e)};
+  return tdvt::run_tdv(args, tmp.string());
 }
 
 // The number after "key": in a JSON text.

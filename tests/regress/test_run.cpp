@@ -19,15 +19,9 @@ extern "C" {
 #include "tdv/tdv_sim.h"
 }
 #include "mesh_fixtures.h"
+#include "program.h"
 
 namespace {
-
-std::string slurp(const std::string &path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::string scratch(const std::string &name) {
   return std::string("/tmp/tdv_test_run_") + name;
@@ -45,16 +39,11 @@ std::string write_scene(const std::string &name, const std::string &run_extra,
   return path;
 }
 
-struct run_result {
-  int status;
-  std::string out, err;
-};
+using tdvt::run_result;
+using tdvt::slurp;
 
 run_result run_tdv(const std::string &args, const std::string &tag) {
-  std::string out = scratch(tag + ".stdout"), err = scratch(tag + ".stderr");
-  std::string cmd = std::string(TDV_BINARY) + " " + args + " >" + out + " 2>" + err;
-  int rc = std::system(cmd.c_str());
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
+  return tdvt::run_tdv(args, scratch(tag + "_io"));
 }
 
 // series.csv as columns by name.

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "mesh_fixtures.h"
+#include "program.h"
 extern "C" {
 #include "tdv/tdv_fields.h"
 #include "tdv/tdv_mesh_io.h"
@@ -40,12 +41,7 @@ struct temp_path {
   ~temp_path() { std::remove(path.c_str()); }
 };
 
-std::string slurp(const std::string &path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using tdvt::slurp;
 
 void spit(const std::string &path, const std::string &text) {
   std::ofstream out(path, std::ios::binary);
