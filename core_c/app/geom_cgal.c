@@ -15,9 +15,14 @@
 
 static tdv_status from_bridge(tdvcg_status s, const tdvcg_error *be,
                               tdv_err *err) {
+  const char *msg = be->msg;
   tdv_status code;
+  if (s == TDVCG_OK) {
+    if (!tdvi_fault(TDV_EBRIDGE)) return TDV_OK;
+    s = TDVCG_EINTERNAL; /* an injected fault (tdv_test_fail) */
+    msg = "injected fault";
+  }
   switch (s) {
-    case TDVCG_OK: return TDV_OK;
     case TDVCG_EINVAL: code = TDV_EINVAL; break;
     case TDVCG_ENOMEM: code = TDV_ENOMEM; break;
     case TDVCG_ECAPACITY: code = TDV_ERANGE; break;
@@ -25,7 +30,7 @@ static tdv_status from_bridge(tdvcg_status s, const tdvcg_error *be,
     case TDVCG_ENOCONV: code = TDV_ENOCONV; break;
     default: code = TDV_EBRIDGE; break;
   }
-  return TDV_FAIL(err, code, "geom: %s (%s)", be->msg, tdvcg_strstatus(s));
+  return TDV_FAIL(err, code, "geom: %s (%s)", msg, tdvcg_strstatus(s));
 }
 
 static tdv_status circumcenter_double(const double a[2], const double b[2],

@@ -20,6 +20,11 @@ __attribute__((format(printf, 5, 6)))
 tdv_status tdvi_fail(tdv_err *err, tdv_status code, const char *file, int line,
                      const char *fmt, ...);
 
+/** 1 when the fault injected for code (tdv_test_fail) fires at this
+ *  consultation, else 0; one integer compare when none is injected.  Each
+ *  code is consulted at one point, where the real failure is detected. */
+int tdvi_fault(tdv_status code);
+
 /** Allocate n elements of size bytes each, zeroed; NULL on overflow or
  *  failure (with err filled, naming what). */
 void *tdvi_calloc(size_t n, size_t size, const char *what, tdv_err *err);

@@ -186,7 +186,7 @@ static tdv_status ltc_of(const double *p[3], const tdv_geom *geo, tdv_idx f,
   /* No NaN travels: a non-finite result here would be a bug (the scaling
    * bounds every intermediate), not a property of the input. */
   if (!isfinite(r.q) || !isfinite(r.psi) || !isfinite(r.phi) ||
-      !isfinite(r.max_angle))
+      !isfinite(r.max_angle) || tdvi_fault(TDV_EINTERNAL))
     return fail_at(err, TDV_EINTERNAL, f, "non-finite LTC");
   *out = r;
   return TDV_OK;

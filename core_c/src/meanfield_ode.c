@@ -336,12 +336,14 @@ static tdv_status fill_row(ode_ctx *c, double t, const double *y, tdv_meanfield_
 
 static tdv_status advance(ode_ctx *c, gsl_odeiv2_driver *d, double *t, double t_to, double *y) {
   int gs = gsl_odeiv2_driver_apply(d, t, t_to, y);
+  if (gs == GSL_SUCCESS && tdvi_fault(TDV_EGSL)) gs = GSL_EFAILED; /* tdv_test_fail */
   if (gs == GSL_SUCCESS) return TDV_OK;
   if (c->st != TDV_OK) return c->st;
   if (gs == GSL_EMAXITER)
     return TDV_FAIL(c->err, TDV_ENOCONV, "meanfield: ode: more than %d steps before t = %g",
                     ODE_MAX_STEPS, t_to);
-  return TDV_FAIL(c->err, TDV_EGSL, "meanfield: ode: at t = %g: %s", *t, gsl_strerror(gs));
+  return TDV_FAIL(c->err, TDV_EGSL, "meanfield: ode: gsl_odeiv2_driver_apply at t = %g: %s", *t,
+                  gsl_strerror(gs));
 }
 
 /* Integrate output interval by interval, each cut into pieces at the

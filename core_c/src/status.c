@@ -31,14 +31,23 @@ tdv_status tdvi_fail(tdv_err *err, tdv_status code, const char *file, int line,
   return code;
 }
 
-/* Allocations left before an injected failure; 0: none injected. */
-static long alloc_failure_countdown;
+/* Consultations left, per code, before an injected fault; 0: none. */
+static long fault_countdown[TDV_STATUS_COUNT];
 
-void tdv_test_fail_alloc(long n) { alloc_failure_countdown = n > 0 ? n : 0; }
+void tdv_test_fail(tdv_status code, long n) {
+  if ((int)code <= (int)TDV_OK || (int)code >= TDV_STATUS_COUNT) return;
+  fault_countdown[code] = n > 0 ? n : 0;
+}
+
+void tdv_test_fail_alloc(long n) { tdv_test_fail(TDV_ENOMEM, n); }
+
+int tdvi_fault(tdv_status code) {
+  return fault_countdown[code] > 0 && --fault_countdown[code] == 0;
+}
 
 void *tdvi_calloc(size_t n, size_t size, const char *what, tdv_err *err) {
   void *p;
-  if (alloc_failure_countdown > 0 && --alloc_failure_countdown == 0) {
+  if (tdvi_fault(TDV_ENOMEM)) {
     TDV_FAIL(err, TDV_ENOMEM, "alloc: %s: out of memory (injected)", what);
     return NULL;
   }

@@ -36,10 +36,21 @@ typedef struct tdv_err {
 /** Name of a status code ("TDV_EPARSE", ...); never NULL. */
 const char *tdv_strerror(tdv_status s);
 
-/** Fault injection for the tests of out-of-memory paths (SQLite's idea):
- *  the n-th allocation of the core from now on fails as if memory were
- *  exhausted (n >= 1); n = 0 turns it off.  Process-wide state, not
- *  thread-safe; the tdv program never calls it. */
+/** Fault injection, a test control (SQLite's idea): the n-th consultation
+ *  from now on (n >= 1) of the core's one fault point for code reports that
+ *  code as if the real failure had happened there; n = 0 turns it off.  The
+ *  injection is one-shot: after it fires, the point behaves normally.
+ *  Points: TDV_ENOMEM every allocation of the core; TDV_EGSL each GSL ODE
+ *  driver step of tdv_meanfield_ode (the driver failing); TDV_EINTERNAL the
+ *  output check of the LTC (tdv_ltc.h); TDV_EBRIDGE every bridge call of
+ *  tdv_geom_cgal's table that returns a status (the bridge reporting
+ *  TDVCG_EINTERNAL after it ran, so outputs may have been written, as with
+ *  a caught exception).  Other codes have no point: ignored.  Each fault
+ *  keeps the state its function documents for that code.  Process-wide
+ *  state, not thread-safe; the tdv program never calls it. */
+void tdv_test_fail(tdv_status code, long n);
+
+/** tdv_test_fail(TDV_ENOMEM, n). */
 void tdv_test_fail_alloc(long n);
 
 #endif /* TDV_STATUS_H */
