@@ -151,6 +151,13 @@ static int plot_degeneracy(const char *dir, const char *png) {
     cairo_move_to(cr, 8, yy + 5);
     cairo_show_text(cr, lab);
   }
+  for (r = (int)ceil(kmin / 10) * 10; r <= kmax; r += 10) {
+    double px = L + (W - L - R) * (r - kmin) / (kmax - kmin);
+    char lab[16];
+    snprintf(lab, sizeof lab, "%d", r);
+    cairo_move_to(cr, px - 6, H - B + 20);
+    cairo_show_text(cr, lab);
+  }
   for (m = 0; m < nmodes; m++) {
     int first = 1;
     cairo_set_source_rgb(cr, colours[m][0], colours[m][1], colours[m][2]);
