@@ -203,3 +203,26 @@ TEST_CASE("bad scene input exits 2 naming file, line and key", "[regress][run]")
   CHECK(r.out.find("kind = hard_disks") != std::string::npos);
   CHECK(r.out.find("noise = 0.074999999999999997") != std::string::npos); // the kind's default
 }
+
+TEST_CASE("tdv bench --quick writes its tables with the contracted columns", "[regress][bench]") {
+  // Values are timings and are not asserted; the columns are a contract and
+  // the exact predicates must have made no wrong decision.
+  std::string out = scratch("bench_quick");
+  run_result r = run_tdv("bench --quick --out " + out, "bench");
+  REQUIRE(r.status == 0);
+  std::string steps = slurp(out + "/steps.csv");
+  CHECK(steps.rfind("mode,cells,steps,cell_steps_per_s,", 0) == 0);
+  CHECK(steps.find("\nnaive,") != std::string::npos);
+  CHECK(slurp(out + "/predicates.csv").rfind("predicate,mode,inputs,calls,ns_per_call,wrong\n", 0) == 0);
+  CHECK(slurp(out + "/divergence.csv").find(",first_divergent_step,") != std::string::npos);
+  std::ifstream pred(out + "/predicates.csv");
+  std::string line;
+  std::getline(pred, line);
+  int exact_rows = 0;
+  while (std::getline(pred, line))
+    if (line.find(",exact,") != std::string::npos) {
+      exact_rows++;
+      CHECK(line.substr(line.rfind(',') + 1) == "0");
+    }
+  CHECK(exact_rows == 6);
+}
