@@ -134,7 +134,7 @@ TEST_CASE("meanfield: ensemble starts from the max-ent law of the ODE", "[analyt
   CHECK(rows[2].strain_angle == Approx(2.0).margin(0.02));
 }
 
-TEST_CASE("meanfield: same seed, same bytes; another seed, other bytes", "[analytic]") {
+TEST_CASE("meanfield: same seed, same bytes: another seed, other bytes", "[analytic]") {
   tdv_meanfield_scene s = ensemble_scene(3000, 2.0, 0.05);
   s.has_source = 1;  // exercise the orientation drift too
   s.source_strength = 0.05;

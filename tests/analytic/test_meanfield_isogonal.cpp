@@ -77,7 +77,7 @@ TEST_CASE("meanfield: isogonal steady state equals adaptive quadrature at finite
             .epsilon(1e-12));
 }
 
-TEST_CASE("meanfield: the sign of sigma_1 decides the axis; the default gives N* ~ 1.5 U",
+TEST_CASE("meanfield: the sign of sigma_1 decides the axis: the default gives N* ~ 1.5 U",
           "[analytic]") {
   tdv_meanfield_scene s = iso_scene();
   // default (sigma shrinks along phi_iso, where triangles reach higher q):

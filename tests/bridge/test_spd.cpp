@@ -137,7 +137,7 @@ double max_abs(const std::vector<double> &v) {
 }
 } // namespace
 
-TEST_CASE("spd agrees with the Cholesky solve; iterations do not grow with size",
+TEST_CASE("spd agrees with the Cholesky solve: iterations do not grow with size",
           "[bridge][spd]") {
   int32_t its[2] = {0, 0};
   const int sizes[2] = {24, 48};  // 1152 and 4608 unknowns

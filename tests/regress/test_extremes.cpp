@@ -666,7 +666,7 @@ std::vector<double *> kite_numbers(tdv_kite &k) {
 
 } // namespace
 
-TEST_CASE("every hand-built kite scaled by 2^k keeps its T1 decision; `tdv kite` at 2^-1068 and 2^1018",
+TEST_CASE("every hand-built kite scaled by 2^k keeps its T1 decision: `tdv kite` at 2^-1068 and 2^1018",
           "[regress][extremes][kite]") {
   // The code of `tdv kite` (tdv_kite_eval) on every case of cases/kites,
   // with positions and tensions multiplied by 2^k for every k at which that
@@ -743,7 +743,7 @@ TEST_CASE("every hand-built kite scaled by 2^k keeps its T1 decision; `tdv kite`
   }
 }
 
-TEST_CASE("needles: q -> 1 without NaN up to the least subnormal; collinear or coincident corners are TDV_EDEGEN",
+TEST_CASE("needles: q -> 1 without NaN up to the least subnormal: collinear or coincident corners are TDV_EDEGEN",
           "[regress][extremes][ltc]") {
   const double pi = std::acos(-1.0), eps = DBL_EPSILON;
   const double a[2] = {0, 0}, b[2] = {1, 0};

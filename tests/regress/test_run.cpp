@@ -81,7 +81,7 @@ tdv_scene small_scene(int kind) {
 
 } // namespace
 
-TEST_CASE("same scene and seed give byte-identical outputs; another seed does not", "[regress][run]") {
+TEST_CASE("same scene and seed give byte-identical outputs: another seed does not", "[regress][run]") {
   std::string scene = write_scene("repro", "duration = 0.25\noutput_every = 5",
                                   "kind = lattice\nnx = 14\nny = 10\nshear = 0.3");
   for (const char *tag : {"a", "b"}) {

@@ -130,7 +130,7 @@ TEST_CASE("ltc: corners near the double range stay finite", "[unit][ltc]") {
   CHECK(l.q == Approx(0.5).epsilon(1e-15));
 }
 
-TEST_CASE("ltc_faces: errors name the face; earlier faces are written", "[unit][ltc]") {
+TEST_CASE("ltc_faces: errors name the face: earlier faces are written", "[unit][ltc]") {
   tdv_err err{};
   std::vector<tdv_ltc> out(8, kSentinel);
   CHECK(tdv_ltc_faces(nullptr, nullptr, out.data(), &err) == TDV_EINVAL);

@@ -37,7 +37,7 @@ double perimeter(const tdv_mesh *m, const tdv_fields *f, tdv_idx face) {
 }
 } // namespace
 
-TEST_CASE("tension defaults are the reference values; check names bad fields",
+TEST_CASE("tension defaults are the reference values: check names bad fields",
           "[unit][tension]") {
   tdv_tension_opts o = tdv_tension_opts_default();
   CHECK(o.law == TDV_LAW_POWER_CUTOFF);
