@@ -33,8 +33,8 @@ tdv_status tdv_ltc_triangle(const double a[2], const double b[2],
                             const double c[2], const tdv_geom *geo,
                             tdv_ltc *out, tdv_err *err);
 
-/** LTC of every face of m into out[nf]; fails on the first degenerate face,
- *  naming it. */
+/** LTC of every face of m into out[nf]; fails on the first degenerate face
+ *  f, naming it, with out[0..f) written. */
 tdv_status tdv_ltc_faces(const tdv_mesh *m, const tdv_geom *geo,
                          tdv_ltc *out /* [nf] */, tdv_err *err);
 
@@ -51,7 +51,8 @@ double tdv_ltc_q_t1_fit(double psi);
  *  mask[i] != 0: qbar = <q>, N = |<e^{2i phi}>| (unweighted nematic order),
  *  Q = |<q e^{2i phi}>| (weighted), theta = arg<e^{2i phi}> / 2 in [0, pi)
  *  (0 for a zero sum).  Index-order reductions.  No triangle selected: all
- *  outputs 0 and the count returned is 0.  Returns the count used. */
+ *  outputs 0 and the count returned is 0 (also for n <= 0).  Output
+ *  pointers may be NULL.  Returns the count used. */
 tdv_idx tdv_ltc_average(const tdv_ltc *l, tdv_idx n, const unsigned char *mask,
                         double *qbar, double *N, double *Q, double *theta);
 

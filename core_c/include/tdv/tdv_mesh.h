@@ -56,8 +56,11 @@ static inline int tdv_mesh_vertex_boundary(const tdv_mesh *m, tdv_idx v) {
  *  Checks: ids in range, no repeated vertex in a triangle, no directed edge
  *  used twice (a mis-oriented or duplicated triangle), every vertex used,
  *  and a manifold disk neighbourhood at every vertex (one boundary gap at
- *  most): TDV_ETOPO naming the ids.  Orientation of positions is checked by
- *  tdv_mesh_check, not here.  Returns NULL on failure with err filled.
+ *  most): TDV_ETOPO naming the ids; TDV_EINVAL for nv < 3, nf < 1 or NULL
+ *  arrays; TDV_ERANGE for a non-finite position.  Orientation of positions
+ *  is checked by tdv_mesh_check, not here.  vert_he of an interior vertex is
+ *  its lowest-id outgoing half-edge (after a build; flips move it only off
+ *  a flipped edge).  Returns NULL on failure with err filled.
  *  O(nf log nf). */
 tdv_mesh *tdv_mesh_alloc(tdv_idx nv, const double *xy /* [2nv] */, tdv_idx nf,
                          const tdv_idx *tri /* [3nf] */, tdv_err *err);
@@ -94,9 +97,12 @@ tdv_status tdv_mesh_check(const tdv_mesh *m, const tdv_geom *geo,
  *  2e), 2e+1 runs b->a inside f1 = (b, a, d).  After: 2e runs d->c inside
  *  f0 = (d, c, a), 2e+1 runs c->d inside f1 = (c, d, b).  Edge id e and both
  *  face ids are kept; the four outer half-edges keep their ids and change
- *  only next/prev/face.  vert_he of a and b is moved off e when it pointed
- *  at it (to the outer kite half-edge leaving that vertex).
- *  Refuses, leaving m untouched: boundary edge (TDV_EINVAL); c and d already
+ *  only next/prev/face; face_he[f0] = 2e, face_he[f1] = 2e+1.  vert_he of a
+ *  and b is moved off e when it pointed at it (to the outer kite half-edge
+ *  leaving that vertex).  Built with TDV_MESH_CHECK, the topology is checked
+ *  after every flip.
+ *  Refuses, leaving m untouched: boundary edge, edge id out of range or
+ *  NULL geo (TDV_EINVAL); c and d already
  *  joined by an edge (TDV_ETOPO); kite not strictly convex, i.e.
  *  orient2d(c, d, b) or orient2d(d, c, a) not +1 by geo (TDV_EDEGEN).
  *  O(valence of c). */

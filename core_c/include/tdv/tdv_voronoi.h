@@ -18,14 +18,16 @@
 #include "tdv_mesh.h"
 
 /** Circumcentres of all faces into cc[2*nf] (x0 y0 x1 y1 ...).  Fails with
- *  TDV_EDEGEN naming the face when one is collinear; cc is then partly
- *  written.  O(nf). */
+ *  the construction's code naming the face (TDV_EDEGEN when collinear or
+ *  not representable, TDV_EINVAL for non-finite input), TDV_EINVAL for a
+ *  NULL geo; cc is then partly written.  O(nf). */
 tdv_status tdv_voronoi_vertices(const tdv_mesh *m, const tdv_geom *geo,
                                 double *cc /* [2nf] */, tdv_err *err);
 
-/** cot of the angle at vertex o of triangle (p, o, r): dot / cross of
- *  (p - o, r - o), with cross taken counter-clockwise positive.  The caller
- *  guarantees a non-degenerate triangle (cross != 0). */
+/** cot of the angle at vertex o of triangle (p, o, r): dot / |cross| of
+ *  (p - o, r - o), the same for either order of p and r.  The sides are
+ *  scaled by a power of two first, so the value is exact-scaled from
+ *  2^-1074 to 2^1023.  The caller guarantees a non-degenerate triangle. */
 double tdv_voronoi_cot(const double p[2], const double o[2], const double r[2]);
 
 /** Signed interface length of edge e, (|e|/2)(cot alpha + cot alpha').  For
