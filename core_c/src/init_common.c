@@ -14,6 +14,16 @@
 #include "init_internal.h"
 #include "internal.h"
 
+double *tdvi_init_points(const tdv_init_opts *o, const tdv_geom *geo, const gsl_rng *rng,
+                         const char *what, tdv_err *err) {
+  if (!geo || !rng) {
+    TDV_FAIL(err, TDV_EINVAL, "init: NULL geometry or rng");
+    return NULL;
+  }
+  if (tdv_init_opts_check(o, err) != TDV_OK) return NULL;
+  return tdvi_calloc(2 * (size_t)o->nx * (size_t)o->ny, sizeof(double), what, err);
+}
+
 tdv_status tdvi_init_delaunay(const tdv_geom *geo, tdv_idx n, const double *xy,
                               tdv_idx **tri, tdv_idx *nf, tdv_err *err) {
   /* A planar triangulation of n points has at most 2n - 5 triangles. */

@@ -336,14 +336,8 @@ tdv_mesh *tdv_init_hard_disks(const tdv_init_opts *o, const tdv_geom *geo,
   tdv_idx *tri = NULL, nf = 0, n, i;
   unsigned char *keep = NULL;
   tdv_mesh *full = NULL, *out = NULL;
-  if (!geo || !rng) {
-    TDV_FAIL(err, TDV_EINVAL, "init: NULL geometry or rng");
-    return NULL;
-  }
-  if (tdv_init_opts_check(o, err) != TDV_OK) return NULL;
+  if (!(xy = tdvi_init_points(o, geo, rng, "init disks", err))) return NULL;
   n = o->nx * o->ny;
-  if (!(xy = tdvi_calloc(2 * (size_t)n, sizeof *xy, "init disks", err)))
-    return NULL;
   if (tdv_init_disks_crystal(o->nx, o->ny, o->rho, xy, box, &radius, err) ||
       tdv_init_disks_ecmc(n, xy, box, radius, o->n_chains, o->chain_length,
                           rng, err))

@@ -6,11 +6,18 @@
 #define TDV_INIT_INTERNAL_H
 
 #include "tdv/tdv_geom.h"
+#include "tdv/tdv_init.h"
 #include "tdv/tdv_mesh.h"
 
 /** Delaunay triangulation of n points xy[2n] by geo->delaunay into a new
  *  array *tri[3 *nf] (canonical order), freed by the caller.  Errors of
  *  geo->delaunay, TDV_ENOMEM; *tri NULL then. */
+/** The checks every kind starts with (geo and rng non-NULL, the options
+ *  valid: TDV_EINVAL), then the nx * ny points xy[2 nx ny], zeroed (what
+ *  names them in an allocation failure).  NULL with err filled. */
+double *tdvi_init_points(const tdv_init_opts *o, const tdv_geom *geo, const gsl_rng *rng,
+                         const char *what, tdv_err *err);
+
 tdv_status tdvi_init_delaunay(const tdv_geom *geo, tdv_idx n, const double *xy,
                               tdv_idx **tri, tdv_idx *nf, tdv_err *err);
 

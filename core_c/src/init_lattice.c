@@ -134,14 +134,8 @@ tdv_mesh *tdv_init_lattice(const tdv_init_opts *o, const tdv_geom *geo,
   tdv_idx *tri = NULL, nf = 0, n, f;
   unsigned char *keep = NULL;
   tdv_mesh *full = NULL, *out = NULL;
-  if (!geo || !rng) {
-    TDV_FAIL(err, TDV_EINVAL, "init: NULL geometry or rng");
-    return NULL;
-  }
-  if (tdv_init_opts_check(o, err) != TDV_OK) return NULL;
+  if (!(xy = tdvi_init_points(o, geo, rng, "init lattice", err))) return NULL;
   n = o->nx * o->ny;
-  if (!(xy = tdvi_calloc(2 * (size_t)n, sizeof *xy, "init lattice", err)))
-    return NULL;
   lattice_points(o, rng, xy);
   if (tdvi_init_delaunay(geo, n, xy, &tri, &nf, err) != TDV_OK) goto done;
   if (!(full = tdv_mesh_alloc(n, xy, nf, tri, err))) goto done;
