@@ -52,6 +52,9 @@ using mesh_ptr = std::unique_ptr<tdv_mesh, mesh_free>;
 /** tdv_mesh_alloc of the list; NULL (with err) when the build refuses it. */
 mesh_ptr build(const tri_list &t, tdv_err *err = nullptr);
 
+/** Sizes, positions and every topology array of a and b are identical. */
+bool same_mesh(const tdv_mesh *a, const tdv_mesh *b);
+
 /** The exact geometry table: exact predicates, exact constructions. */
 tdv_geom exact_geom();
 

@@ -15,18 +15,7 @@ namespace {
 using tdvt::mesh_ptr;
 
 // Field-by-field, byte-by-byte equality of two meshes (counts and arrays).
-bool same_mesh(const tdv_mesh *a, const tdv_mesh *b) {
-  if (a->nv != b->nv || a->ne != b->ne || a->nf != b->nf) return false;
-  size_t nv = (size_t)a->nv, nhe = 2 * (size_t)a->ne, nf = (size_t)a->nf;
-  return !std::memcmp(a->x, b->x, nv * sizeof(double)) &&
-         !std::memcmp(a->y, b->y, nv * sizeof(double)) &&
-         !std::memcmp(a->vert_he, b->vert_he, nv * sizeof(tdv_idx)) &&
-         !std::memcmp(a->he_next, b->he_next, nhe * sizeof(tdv_idx)) &&
-         !std::memcmp(a->he_prev, b->he_prev, nhe * sizeof(tdv_idx)) &&
-         !std::memcmp(a->he_orig, b->he_orig, nhe * sizeof(tdv_idx)) &&
-         !std::memcmp(a->he_face, b->he_face, nhe * sizeof(tdv_idx)) &&
-         !std::memcmp(a->face_he, b->face_he, nf * sizeof(tdv_idx));
-}
+using tdvt::same_mesh;
 
 // The vertex cycle of face f starting at face_he[f].
 std::vector<tdv_idx> face_cycle(const tdv_mesh *m, tdv_idx f) {

@@ -33,18 +33,7 @@ fields_ptr geometric_fields(const tdv_mesh *m) {
 }
 
 // Byte equality of two meshes of the same counts.
-bool same_mesh(const tdv_mesh *a, const tdv_mesh *b) {
-  size_t nv = (size_t)a->nv, nhe = 2 * (size_t)a->ne, nf = (size_t)a->nf;
-  return a->nv == b->nv && a->ne == b->ne && a->nf == b->nf &&
-         !std::memcmp(a->x, b->x, nv * sizeof(double)) &&
-         !std::memcmp(a->y, b->y, nv * sizeof(double)) &&
-         !std::memcmp(a->vert_he, b->vert_he, nv * sizeof(tdv_idx)) &&
-         !std::memcmp(a->he_next, b->he_next, nhe * sizeof(tdv_idx)) &&
-         !std::memcmp(a->he_prev, b->he_prev, nhe * sizeof(tdv_idx)) &&
-         !std::memcmp(a->he_orig, b->he_orig, nhe * sizeof(tdv_idx)) &&
-         !std::memcmp(a->he_face, b->he_face, nhe * sizeof(tdv_idx)) &&
-         !std::memcmp(a->face_he, b->face_he, nf * sizeof(tdv_idx));
-}
+using tdvt::same_mesh;
 
 std::vector<double> values(const tdv_fields *f) {
   std::vector<double> v(f->T, f->T + f->nhe);
