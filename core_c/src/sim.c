@@ -37,6 +37,7 @@ struct tdv_sim {
   tdv_flatten_report flatten_report;
   double *lbar;                /* [ne] flattening targets */
   tdv_t1_opts t1;
+  tdv_t1_ws *t1_ws;
   int64_t *last_flip;          /* [ne] step of each edge's last flip */
   tdv_idx *flipped;            /* [flipped_cap] edges flipped by the last T1 stage */
   tdv_idx flipped_cap, nflipped;
@@ -126,6 +127,7 @@ static tdv_status alloc_workspaces(tdv_sim *s, tdv_err *err) {
   s->backup_fields = tdv_fields_alloc(s->fields->nhe, err);
   s->flatten_ws = tdv_flatten_ws_alloc(m->nv, m->ne, m->nf, err);
   s->measure = tdv_measure_ws_alloc(m->nv, m->ne, m->nf, err);
+  s->t1_ws = tdv_t1_ws_alloc(m->ne, err);
   s->lbar = tdvi_calloc((size_t)m->ne, sizeof *s->lbar, "flattening targets", err);
   s->last_flip = tdvi_calloc((size_t)m->ne, sizeof *s->last_flip, "T1 refractory clock", err);
   s->cc = tdvi_calloc(2 * (size_t)m->nf, sizeof *s->cc, "cell vertices", err);
@@ -133,8 +135,8 @@ static tdv_status alloc_workspaces(tdv_sim *s, tdv_err *err) {
      keeps the first flipped_cap flips. */
   s->flipped_cap = m->ne;
   s->flipped = tdvi_calloc((size_t)s->flipped_cap, sizeof *s->flipped, "flip list", err);
-  if (!s->backup_fields || !s->flatten_ws || !s->measure || !s->lbar || !s->last_flip || !s->cc ||
-      !s->flipped)
+  if (!s->backup_fields || !s->flatten_ws || !s->measure || !s->t1_ws || !s->lbar ||
+      !s->last_flip || !s->cc || !s->flipped)
     return TDV_ENOMEM;
   for (e = 0; e < m->ne; e++) s->last_flip[e] = INT64_MIN;
   return TDV_OK;
@@ -174,6 +176,7 @@ void tdv_sim_free(tdv_sim *s) {
   tdv_fields_free(s->backup_fields);
   tdv_flatten_ws_free(s->flatten_ws);
   tdv_measure_ws_free(s->measure);
+  tdv_t1_ws_free(s->t1_ws);
   free(s->lbar);
   free(s->last_flip);
   free(s->cc);
@@ -264,7 +267,7 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
   /* 5. T1s: most negative interface first, handover onto the new edge. */
   enter_stage(s, TDV_STAGE_T1);
   st = tdv_t1_stage(s->mesh, s->fields, s->geo, &s->t1, s->step + 1, s->last_flip, s->flipped,
-                    s->flipped_cap, &t1, err);
+                    s->flipped_cap, s->t1_ws, &t1, err);
   if (st != TDV_OK) return stage_failed(s, "t1", st, err);
   s->nflipped = t1.flips;
   /* 6. Gauge: the previous step's area, centre and orientation. */

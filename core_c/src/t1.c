@@ -11,6 +11,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "internal.h"
 #include "tdv/tdv_t1.h"
@@ -231,6 +232,36 @@ static cand heap_pop(heap *h) {
   return top;
 }
 
+struct tdv_t1_ws {
+  tdv_idx ne;
+  unsigned char *refused; /* [ne]: refused by the mesh in this stage */
+  heap h;
+};
+
+tdv_t1_ws *tdv_t1_ws_alloc(tdv_idx ne, tdv_err *err) {
+  tdv_t1_ws *ws;
+  if (ne < 1) {
+    TDV_FAIL(err, TDV_EINVAL, "t1: workspace for %d edges", (int)ne);
+    return NULL;
+  }
+  ws = tdvi_calloc(1, sizeof *ws, "t1: workspace", err);
+  if (!ws) return NULL;
+  ws->ne = ne;
+  ws->refused = tdvi_calloc((size_t)ne, 1, "t1: refused flags", err);
+  if (!ws->refused) {
+    free(ws);
+    return NULL;
+  }
+  return ws;
+}
+
+void tdv_t1_ws_free(tdv_t1_ws *ws) {
+  if (!ws) return;
+  free(ws->refused);
+  free(ws->h.a);
+  free(ws);
+}
+
 typedef struct stage {
   tdv_mesh *m;
   tdv_fields *f;
@@ -240,7 +271,7 @@ typedef struct stage {
   int64_t step;
   int64_t *last_flip;      /* [ne] or NULL */
   unsigned char *refused;  /* [ne]: refused by the mesh in this stage */
-  heap h;
+  heap *h;                 /* the workspace's candidate heap */
   tdv_idx recent[T1_RECENT]; /* ring of the last flipped edges */
 } stage;
 
@@ -264,7 +295,7 @@ static tdv_status consider(stage *s, tdv_idx e, tdv_err *err) {
     return TDV_OK;
   st = judge(s->m, e, s->geo, s->threshold, &flips, &ell, err);
   if (st != TDV_OK || !flips) return st;
-  return heap_push(&s->h, (cand){ell, e}, err);
+  return heap_push(s->h, (cand){ell, e}, err);
 }
 
 /* A popped entry is acted on only if e is still a candidate with exactly
@@ -361,14 +392,19 @@ static tdv_status flip_one(stage *s, tdv_idx e, tdv_t1_report *rep,
 tdv_status tdv_t1_stage(tdv_mesh *m, tdv_fields *f, const tdv_geom *geo,
                         const tdv_t1_opts *opt, int64_t step,
                         int64_t *last_flip, tdv_idx *flipped,
-                        tdv_idx flipped_cap, tdv_t1_report *rep,
+                        tdv_idx flipped_cap, tdv_t1_ws *ws, tdv_t1_report *rep,
                         tdv_err *err) {
   tdv_t1_report r = {0, 0};
+  tdv_t1_ws *own = NULL;
   stage s;
   tdv_idx cap;
   tdv_status st = check_stage_args(m, f, geo, opt, last_flip, flipped,
                                    flipped_cap, err);
   if (st != TDV_OK) return st;
+  if (ws && ws->ne != m->ne)
+    return TDV_FAIL(err, TDV_EINVAL, "t1: workspace for %d edges, the mesh has %d",
+                    (int)ws->ne, (int)m->ne);
+  if (!ws && !(ws = own = tdv_t1_ws_alloc(m->ne, err))) return TDV_ENOMEM;
   cap = opt->max_flips;
   if (cap == 0) {
     int64_t c = (int64_t)T1_DEFAULT_FLIPS_PER_EDGE * m->ne;
@@ -381,14 +417,14 @@ tdv_status tdv_t1_stage(tdv_mesh *m, tdv_fields *f, const tdv_geom *geo,
   s.refractory = opt->refractory;
   s.step = step;
   s.last_flip = last_flip;
-  s.h.a = NULL;
-  s.h.n = s.h.cap = 0;
-  s.refused = tdvi_calloc((size_t)m->ne, 1, "t1: refused flags", err);
-  if (!s.refused) return TDV_ENOMEM;
+  s.h = &ws->h;
+  s.h->n = 0;
+  s.refused = ws->refused;
+  memset(s.refused, 0, (size_t)m->ne);
   /* One scan in ascending id seeds the heap; the heap fixes the order. */
   for (tdv_idx e = 0; e < m->ne && st == TDV_OK; e++) st = consider(&s, e, err);
-  while (st == TDV_OK && s.h.n > 0) {
-    cand c = heap_pop(&s.h);
+  while (st == TDV_OK && s.h->n > 0) {
+    cand c = heap_pop(s.h);
     int current;
     st = still_current(&s, c, &current, err);
     if (st != TDV_OK || !current) continue;
@@ -398,8 +434,7 @@ tdv_status tdv_t1_stage(tdv_mesh *m, tdv_fields *f, const tdv_geom *geo,
     }
     st = flip_one(&s, c.e, &r, flipped, flipped_cap, err);
   }
-  free(s.h.a);
-  free(s.refused);
+  tdv_t1_ws_free(own);
   if (rep) *rep = r;
   return st;
 }

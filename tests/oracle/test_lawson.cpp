@@ -149,7 +149,7 @@ TEST_CASE("oracle: Lawson flips repair displaced points to CGAL's Delaunay",
     tdv_t1_report rep{-1, -1};
     tdv_err err{};
     tdv_status st = tdv_t1_stage(m.get(), nullptr, &geo, &o, 0, nullptr,
-                                 nullptr, 0, &rep, &err);
+                                 nullptr, 0, NULL, &rep, &err);
     INFO(err.msg << "; rounds " << rounds << ", flips " << rep.flips
                  << ", illegal before " << before);
     REQUIRE(st == TDV_OK);
@@ -218,7 +218,7 @@ TEST_CASE("oracle: a rounded co-circular lattice cycles with plain doubles only"
     mesh_ptr m(tdv_mesh_alloc(nv, xy.data(), nf, tri.data(), nullptr));
     tdv_t1_opts o = lawson_opts(1000);
     tdv_t1_report rep;
-    REQUIRE(tdv_t1_stage(m.get(), nullptr, &exact, &o, 0, nullptr, nullptr, 0,
+    REQUIRE(tdv_t1_stage(m.get(), nullptr, &exact, &o, 0, nullptr, nullptr, 0, NULL,
                          &rep, nullptr) == TDV_OK);
     CHECK(rep.flips == exact_flips);
     CHECK(rep.refused == 0);
@@ -230,7 +230,7 @@ TEST_CASE("oracle: a rounded co-circular lattice cycles with plain doubles only"
     tdv_t1_opts o = lawson_opts(1000);
     tdv_t1_report rep;
     tdv_err err{};
-    CHECK(tdv_t1_stage(m.get(), nullptr, &naive, &o, 0, nullptr, nullptr, 0,
+    CHECK(tdv_t1_stage(m.get(), nullptr, &naive, &o, 0, nullptr, nullptr, 0, NULL,
                        &rep, &err) == TDV_ENOCONV);
     CHECK(rep.flips == 1000);
     CHECK(std::string(err.msg).find("flip cycle") != std::string::npos);

@@ -216,7 +216,7 @@ struct stepper {
   }
   tdv_status t1_gauge(tdv_err *err) {
     tdv_t1_report rep{0, 0};
-    tdv_status st = tdv_t1_stage(m.get(), f.get(), g, &t1, step + 1, last_flip.data(), nullptr, 0,
+    tdv_status st = tdv_t1_stage(m.get(), f.get(), g, &t1, step + 1, last_flip.data(), nullptr, 0, NULL,
                                  &rep, err);
     if (st == TDV_OK) st = tdv_gauge_apply(m.get(), xprev.data(), yprev.data(), nullptr, err);
     if (st == TDV_OK) {
@@ -341,7 +341,7 @@ decisions decide(const tdv_mesh *m) {
   tdv_t1_report rep{0, 0};
   d.flipped.assign(4 * (size_t)m->ne, TDV_NONE);
   d.lawson = tdv_t1_stage(l.get(), nullptr, g, &o, 0, nullptr, d.flipped.data(),
-                          (tdv_idx)d.flipped.size(), &rep, &err);
+                          (tdv_idx)d.flipped.size(), NULL, &rep, &err);
   d.flipped.resize((size_t)std::min<tdv_idx>(rep.flips, (tdv_idx)d.flipped.size()));
   d.after = canonical(l.get());
   d.ltc.resize((size_t)m->nf);
@@ -1107,7 +1107,7 @@ TEST_CASE("an exactly co-circular lattice: no flip with exact predicates, a capp
     tdv_t1_opts o = tdv_t1_opts_default();
     tdv_t1_report rep{-1, -1};
     tdv_err err{};
-    CHECK(tdv_t1_stage(l.get(), nullptr, &geo().exact, &o, 0, nullptr, nullptr, 0, &rep, &err) == TDV_OK);
+    CHECK(tdv_t1_stage(l.get(), nullptr, &geo().exact, &o, 0, nullptr, nullptr, 0, NULL, &rep, &err) == TDV_OK);
     CHECK(rep.flips == 0);
     CHECK(canonical(l.get()) == canonical(m.get()));
 
@@ -1119,7 +1119,7 @@ TEST_CASE("an exactly co-circular lattice: no flip with exact predicates, a capp
     }
     CHECK(cyc.size() == 8);
     o.max_flips = 25;
-    CHECK(tdv_t1_stage(l.get(), nullptr, &geo().naive, &o, 0, nullptr, nullptr, 0, &rep, &err) ==
+    CHECK(tdv_t1_stage(l.get(), nullptr, &geo().naive, &o, 0, nullptr, nullptr, 0, NULL, &rep, &err) ==
           TDV_ENOCONV);
     std::string msg(err.msg);
     INFO(msg);

@@ -319,7 +319,7 @@ TEST_CASE("t1 stage: refractory edges wait", "[unit][t1]") {
     tdv_t1_opts o = opts(0.0, t.refractory);
     tdv_t1_report rep{-1, -1};
     REQUIRE(tdv_t1_stage(m.get(), f.get(), &geo, &o, t.step, last.data(),
-                         nullptr, 0, &rep, nullptr) == TDV_OK);
+                         nullptr, 0, NULL, &rep, nullptr) == TDV_OK);
     CHECK(rep.flips == t.flips);
     CHECK(rep.refused == 0);
     CHECK(last[0] == (t.flips ? t.step : t.last));
@@ -339,7 +339,7 @@ TEST_CASE("t1 stage: most negative length first, ties to the lower id",
     tdv_idx flipped[4] = {-1, -1, -1, -1};
     tdv_t1_opts o = opts(0.0);
     tdv_t1_report rep;
-    REQUIRE(tdv_t1_stage(m.get(), f.get(), &geo, &o, 0, nullptr, flipped, 4,
+    REQUIRE(tdv_t1_stage(m.get(), f.get(), &geo, &o, 0, nullptr, flipped, 4, NULL,
                          &rep, nullptr) == TDV_OK);
     CHECK(rep.flips == 2);
     CHECK(flipped[0] == e45);
@@ -358,7 +358,7 @@ TEST_CASE("t1 stage: most negative length first, ties to the lower id",
     tdv_idx flipped[1] = {-1};
     tdv_t1_opts o = opts(0.0);
     tdv_t1_report rep;
-    REQUIRE(tdv_t1_stage(m.get(), nullptr, &geo, &o, 0, nullptr, flipped, 1,
+    REQUIRE(tdv_t1_stage(m.get(), nullptr, &geo, &o, 0, nullptr, flipped, 1, NULL,
                          &rep, nullptr) == TDV_OK);
     CHECK(rep.flips == 2);
     CHECK(flipped[0] == edge_of(m.get(), 2, 3)); // was 0-1, now c-d
@@ -381,7 +381,7 @@ TEST_CASE("t1 stage: refused candidates are skipped and counted", "[unit][t1]") 
     std::vector<double> before = values(f.get());
     tdv_t1_opts o = opts(20.0);
     tdv_t1_report rep;
-    REQUIRE(tdv_t1_stage(m.get(), f.get(), &geo, &o, 0, nullptr, nullptr, 0,
+    REQUIRE(tdv_t1_stage(m.get(), f.get(), &geo, &o, 0, nullptr, nullptr, 0, NULL,
                          &rep, nullptr) == TDV_OK);
     CHECK(rep.flips == 0);
     CHECK(rep.refused == t.refused);
@@ -401,7 +401,7 @@ TEST_CASE("t1 stage: a flip cycle hits the cap with TDV_ENOCONV", "[unit][t1]") 
   tdv_t1_report rep;
   tdv_idx flipped[8];
   tdv_err err{};
-  CHECK(tdv_t1_stage(m.get(), f.get(), &geo, &o, 0, nullptr, flipped, 8, &rep,
+  CHECK(tdv_t1_stage(m.get(), f.get(), &geo, &o, 0, nullptr, flipped, 8, NULL, &rep,
                      &err) == TDV_ENOCONV);
   CHECK(rep.flips == 5);
   for (int i = 0; i < 5; i++) CHECK(flipped[i] == 0);
@@ -415,14 +415,14 @@ TEST_CASE("t1 stage: a flip cycle hits the cap with TDV_ENOCONV", "[unit][t1]") 
     std::vector<int64_t> last((size_t)m2->ne, INT64_MIN);
     tdv_t1_opts o2 = opts(0.06, 0, 5);
     REQUIRE(tdv_t1_stage(m2.get(), nullptr, &geo, &o2, 3, last.data(), nullptr,
-                         0, &rep, nullptr) == TDV_OK);
+                         0, NULL, &rep, nullptr) == TDV_OK);
     CHECK(rep.flips == 1);
     CHECK(last[0] == 3);
   }
   SECTION("the exact criterion does not flip this legal kite") {
     mesh_ptr m3 = tdvt::build(rhombus(1.01));
     tdv_t1_opts o3 = opts(0.0, 0, 5);
-    REQUIRE(tdv_t1_stage(m3.get(), nullptr, &geo, &o3, 0, nullptr, nullptr, 0,
+    REQUIRE(tdv_t1_stage(m3.get(), nullptr, &geo, &o3, 0, nullptr, nullptr, 0, NULL,
                          &rep, nullptr) == TDV_OK);
     CHECK(rep.flips == 0);
   }
@@ -434,7 +434,7 @@ TEST_CASE("t1 stage: argument checks", "[unit][t1]") {
   fields_ptr small(tdv_fields_alloc(2, nullptr));
   tdv_idx buf[1];
   auto status = [&](tdv_t1_opts o, tdv_fields *f, tdv_idx *fl, tdv_idx cap) {
-    return tdv_t1_stage(m.get(), f, &geo, &o, 0, nullptr, fl, cap, nullptr,
+    return tdv_t1_stage(m.get(), f, &geo, &o, 0, nullptr, fl, cap, NULL, nullptr,
                         nullptr);
   };
   CHECK(status(opts(-1.0), nullptr, nullptr, 0) == TDV_EINVAL);
@@ -445,16 +445,16 @@ TEST_CASE("t1 stage: argument checks", "[unit][t1]") {
   CHECK(status(opts(0.0), nullptr, nullptr, 1) == TDV_EINVAL);
   CHECK(status(opts(0.0), nullptr, buf, -1) == TDV_EINVAL);
   tdv_t1_opts o = opts(0.0);
-  CHECK(tdv_t1_stage(m.get(), nullptr, nullptr, &o, 0, nullptr, nullptr, 0,
+  CHECK(tdv_t1_stage(m.get(), nullptr, nullptr, &o, 0, nullptr, nullptr, 0, NULL,
                      nullptr, nullptr) == TDV_EINVAL);
-  CHECK(tdv_t1_stage(m.get(), nullptr, &geo, nullptr, 0, nullptr, nullptr, 0,
+  CHECK(tdv_t1_stage(m.get(), nullptr, &geo, nullptr, 0, nullptr, nullptr, 0, NULL,
                      nullptr, nullptr) == TDV_EINVAL);
   SECTION("a non-finite handover stops the stage, mesh unchanged") {
     fields_ptr f = geometric_fields(m.get());
     f->T[3] = INFINITY;
     mesh_ptr copy(tdv_mesh_clone(m.get(), nullptr));
     tdv_err err{};
-    CHECK(tdv_t1_stage(m.get(), f.get(), &geo, &o, 0, nullptr, nullptr, 0,
+    CHECK(tdv_t1_stage(m.get(), f.get(), &geo, &o, 0, nullptr, nullptr, 0, NULL,
                        nullptr, &err) == TDV_ERANGE);
     CHECK(std::string(err.msg).find("handover of edge 0") != std::string::npos);
     CHECK(same_mesh(m.get(), copy.get()));
@@ -462,7 +462,7 @@ TEST_CASE("t1 stage: argument checks", "[unit][t1]") {
   SECTION("a non-finite length in the scan stops the stage: TDV_ERANGE") {
     mesh_ptr big = tdvt::build(huge_rhombus());
     tdv_err err{};
-    CHECK(tdv_t1_stage(big.get(), nullptr, &geo, &o, 0, nullptr, nullptr, 0,
+    CHECK(tdv_t1_stage(big.get(), nullptr, &geo, &o, 0, nullptr, nullptr, 0, NULL,
                        nullptr, &err) == TDV_ERANGE);
   }
 }
@@ -481,4 +481,33 @@ TEST_CASE("a kite with a flat face is refused by the criterion, not judged", "[u
     CHECK(std::string(err.msg).find("edge 0") != std::string::npos);
     CHECK(flips == -1);
   }
+}
+
+TEST_CASE("the stage's workspace: reused across stages, refused for another mesh", "[unit][t1]") {
+  // Two stages through one workspace flip exactly what two stages with a
+  // fresh allocation each flip (the rhombus just past the threshold flips
+  // once, then is Delaunay); a workspace sized for another mesh is refused.
+  const double a[2] = {0, 0}, b[2] = {2, 0}, c[2] = {1, 0.9}, d[2] = {1, -0.9};
+  tdv_geom geo = tdvt::exact_geom();
+  tdv_t1_opts opt = tdv_t1_opts_default();
+  tdv_err err{};
+  tdvt::mesh_ptr m1 = tdvt::build(tdvt::kite(a, b, c, d)), m2 = tdvt::build(tdvt::kite(a, b, c, d));
+  tdv_t1_ws *ws = tdv_t1_ws_alloc(m1->ne, &err);
+  REQUIRE(ws);
+  for (int stage = 0; stage < 2; stage++) {
+    tdv_t1_report r1{}, r2{};
+    REQUIRE(tdv_t1_stage(m1.get(), nullptr, &geo, &opt, stage, nullptr, nullptr, 0, ws, &r1, &err) == TDV_OK);
+    REQUIRE(tdv_t1_stage(m2.get(), nullptr, &geo, &opt, stage, nullptr, nullptr, 0, nullptr, &r2, &err) == TDV_OK);
+    CHECK(r1.flips == (stage == 0 ? 1 : 0));
+    CHECK(r1.flips == r2.flips);
+    CHECK(same_mesh(m1.get(), m2.get()));
+  }
+  tdv_t1_ws *small = tdv_t1_ws_alloc(m1->ne - 1, &err);
+  REQUIRE(small);
+  CHECK(tdv_t1_stage(m1.get(), nullptr, &geo, &opt, 3, nullptr, nullptr, 0, small, nullptr, &err) == TDV_EINVAL);
+  CHECK(std::string(err.msg).find("workspace") != std::string::npos);
+  CHECK(tdv_t1_ws_alloc(0, &err) == nullptr);
+  tdv_t1_ws_free(small);
+  tdv_t1_ws_free(ws);
+  tdv_t1_ws_free(nullptr);
 }

@@ -77,6 +77,16 @@ typedef struct tdv_t1_report {
   tdv_idx refused; /* candidates the mesh refused (non-convex, apices joined) */
 } tdv_t1_report;
 
+/** Scratch memory of tdv_t1_stage for meshes of ne edges (per-edge flags
+ *  and the candidate heap), allocated once so a run's stages do not
+ *  allocate: the heap grows only when a stage has more candidates than any
+ *  before.  NULL on failure. */
+typedef struct tdv_t1_ws tdv_t1_ws;
+tdv_t1_ws *tdv_t1_ws_alloc(tdv_idx ne, tdv_err *err);
+
+/** Free; NULL is a no-op. */
+void tdv_t1_ws_free(tdv_t1_ws *ws);
+
 /** The T1 stage of one step.  Repeatedly: among interior edges that flip by
  *  the criterion and are not refractory (step - last_flip[e] <= refractory),
  *  flip the one with the most negative signed interface length (ties: lower
@@ -97,11 +107,13 @@ typedef struct tdv_t1_report {
  *  without last_flip, fields not sized 2 * ne, flipped NULL with cap > 0),
  *  TDV_ERANGE (a non-finite length or handover, naming the edge),
  *  TDV_ENOMEM; the mesh is valid after every failure, with the flips done
- *  so far applied.  Cost: one O(ne) scan, then O(log k + valence) per
- *  flip for k pending candidates. */
+ *  so far applied.  ws: a workspace for m->ne edges (TDV_EINVAL when sized
+ *  for another mesh), or NULL to allocate one for this call.  Cost: one
+ *  O(ne) scan, then O(log k + valence) per flip for k pending candidates. */
 tdv_status tdv_t1_stage(tdv_mesh *m, tdv_fields *f, const tdv_geom *geo,
                         const tdv_t1_opts *opt, int64_t step,
                         int64_t *last_flip /* [ne] */, tdv_idx *flipped,
-                        tdv_idx flipped_cap, tdv_t1_report *rep, tdv_err *err);
+                        tdv_idx flipped_cap, tdv_t1_ws *ws, tdv_t1_report *rep,
+                        tdv_err *err);
 
 #endif /* TDV_T1_H */
