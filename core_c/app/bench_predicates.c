@@ -275,6 +275,22 @@ static void run_block(int incircle, void (*gen)(gsl_rng *, quad *), int k, gsl_r
   t->calls += BLOCK;
 }
 
+/* A sign table's file dir/name with its header line, and the generator of
+   its inputs; on failure nothing stays open. */
+static int open_table(const char *dir, const char *name, const char *header,
+                      char path[PATH_CHARS], FILE **f, gsl_rng **r) {
+  *r = gsl_rng_alloc(gsl_rng_mt19937);
+  if (!*r) return fail("out of memory", NULL);
+  snprintf(path, PATH_CHARS, "%s/%s", dir, name);
+  *f = fopen(path, "w");
+  if (!*f) {
+    gsl_rng_free(*r);
+    return fail("cannot write", path);
+  }
+  fprintf(*f, "%s\n", header);
+  return TDV_EXIT_OK;
+}
+
 static const char *const kMode[2] = {"naive", "exact"};
 
 static int write_predicates(const char *dir, const sizes *sz, const tdv_geom *tables[2],
@@ -285,17 +301,12 @@ static int write_predicates(const char *dir, const sizes *sz, const tdv_geom *ta
       {gen_random, gen_near_circle, gen_rectangle}};
   static const char *const preds[2] = {"orient2d", "incircle"};
   char path[PATH_CHARS];
-  gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng *r;
   FILE *f;
   int pred, in, mode;
-  if (!r) return fail("out of memory", NULL);
-  snprintf(path, sizeof path, "%s/predicates.csv", dir);
-  f = fopen(path, "w");
-  if (!f) {
-    gsl_rng_free(r);
-    return fail("cannot write", path);
-  }
-  fputs("predicate,mode,inputs,calls,ns_per_call,wrong\n", f);
+  if (open_table(dir, "predicates.csv", "predicate,mode,inputs,calls,ns_per_call,wrong", path,
+                 &f, &r) != TDV_EXIT_OK)
+    return TDV_EXIT_FAILED;
   for (pred = 0; pred < 2; ++pred)
     for (in = 0; in < 3; ++in) {
       tally t = {0, {0, 0}, {0, 0}};
@@ -316,17 +327,12 @@ static int write_predicates(const char *dir, const sizes *sz, const tdv_geom *ta
 static int write_degeneracy(const char *dir, const sizes *sz, const tdv_geom *tables[2],
                             const block *b) {
   char path[PATH_CHARS];
-  gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng *r;
   FILE *f;
   int k, mode;
-  if (!r) return fail("out of memory", NULL);
-  snprintf(path, sizeof path, "%s/degeneracy.csv", dir);
-  f = fopen(path, "w");
-  if (!f) {
-    gsl_rng_free(r);
-    return fail("cannot write", path);
-  }
-  fputs("k,perturbation,mode,calls,ns_per_call,wrong\n", f);
+  if (open_table(dir, "degeneracy.csv", "k,perturbation,mode,calls,ns_per_call,wrong", path, &f,
+                 &r) != TDV_EXIT_OK)
+    return TDV_EXIT_FAILED;
   for (k = 0; k <= DEGEN_KMAX; ++k) {
     tally t = {0, {0, 0}, {0, 0}};
     long blk;
