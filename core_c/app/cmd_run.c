@@ -119,11 +119,12 @@ static tdv_status run(const tdv_scene *sc, run_files *rf, int *failed_in_step, t
     if (tty && (k % 10 == 0 || k == steps)) progress(k, steps, &row);
   }
   if (tty) fputc('\n', stderr);
-  /* The final (or last good) state, even after a failed step. */
+  /* The final (or last good) state, even after a failed step.  After a
+     good run the last row already measured it (cell vertices included). */
   {
     tdv_err werr = {0};
-    tdv_sim_row last;
-    tdv_status w = tdv_sim_measure(sim, &last, &werr);
+    tdv_sim_row last = row;
+    tdv_status w = s == TDV_OK ? TDV_OK : tdv_sim_measure(sim, &last, &werr);
     path_in(rf, "final.mesh", path);
     if (w == TDV_OK)
       w = tdv_mesh_io_write_path(path, tdv_sim_mesh(sim), tdv_sim_fields(sim),
