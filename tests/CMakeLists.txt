@@ -8,7 +8,7 @@ file(GLOB TDV_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support
 add_library(tdv_test_support STATIC ${TDV_TEST_SUPPORT})
 target_include_directories(tdv_test_support PUBLIC support)
 target_compile_options(tdv_test_support PRIVATE ${TDV_WARNINGS})
-target_link_libraries(tdv_test_support PUBLIC tdv_bench tdv_geom_cgal tdv_oracle tdv_core tdvcg Catch2::Catch2 gmpxx gmp)
+target_link_libraries(tdv_test_support PUBLIC tdv_bench tdv_geom_cgal tdv_oracle tdv_core tdv_meanfield tdvcg Catch2::Catch2 gmpxx gmp)
 target_compile_definitions(tdv_test_support PUBLIC
   TDV_SOURCE_DIR="${CMAKE_SOURCE_DIR}" TDV_BINARY="$<TARGET_FILE:tdv>")
 

@@ -21,21 +21,6 @@ static const char usage_text[] =
     "  tdv bench [--quick] [--out DIR]                          speed/accuracy benchmarks\n"
     "exit status: 0 success, 1 the run failed, 2 bad usage or bad input\n";
 
-int tdv_app_exit_code(tdv_status s, int reading_input) {
-  if (s == TDV_OK) return TDV_EXIT_OK;
-  if (s == TDV_EPARSE) return TDV_EXIT_USAGE;
-  if (reading_input && (s == TDV_EINVAL || s == TDV_EIO || s == TDV_EDEGEN || s == TDV_ERANGE))
-    return TDV_EXIT_USAGE;
-  return TDV_EXIT_FAILED;
-}
-
-void tdv_app_report(const char *cmd, tdv_status s, const tdv_err *err) {
-  if (err && err->msg[0])
-    fprintf(stderr, "tdv %s: %s\n", cmd, err->msg);
-  else
-    fprintf(stderr, "tdv %s: %s\n", cmd, tdv_strerror(s));
-}
-
 int tdv_app_usage(const char *cmd, const char *what) {
   fprintf(stderr, "tdv %s: %s\n%s", cmd, what, usage_text);
   return TDV_EXIT_USAGE;

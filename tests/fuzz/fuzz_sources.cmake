@@ -3,15 +3,15 @@
 # needs and the flags every fuzz build uses.  A harness fuzzing another
 # parser adds that parser's sources here.
 set(TDV_FUZZ_CORE_SOURCES
-    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/ini.c
-    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/status.c
-    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/scene.c
-    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/kite.c
-    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/t1.c
-    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/mesh.c
-    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/mesh_check.c
-    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/fields.c
-    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/voronoi.c)
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/common/ini.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/common/status.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/io/scene.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/cases/kite.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/dynamics/t1.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/mesh/mesh.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/mesh/mesh_check.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/dynamics/fields.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/mesh/voronoi.c)
 set(TDV_FUZZ_HARNESS ${CMAKE_CURRENT_LIST_DIR}/fuzz_ini.c)
 set(TDV_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -g -O1)
-set(TDV_FUZZ_INCLUDES ${CMAKE_CURRENT_LIST_DIR}/../../core_c/include ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src)
+set(TDV_FUZZ_INCLUDES ${CMAKE_CURRENT_LIST_DIR}/../../core_c/include ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/common)

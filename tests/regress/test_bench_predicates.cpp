@@ -1,4 +1,4 @@
-// The predicates part of `tdv bench` (core_c/app/bench_predicates.c) in its
+// The predicates part of `tdv bench` (core_c/bench/bench_predicates.c) in its
 // quick form, into a fresh folder: the three CSV files have exactly their
 // documented columns and rows, the exact modes are never wrong (signs: no
 // disagreement with the GMP oracle; circumcentres: 0 ulps from the correctly

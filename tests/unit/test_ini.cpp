@@ -1,5 +1,5 @@
 /*
- * test_ini.cpp -- the strict INI loader (core_c/src/ini.c) on a test schema
+ * test_ini.cpp -- the strict INI loader (core_c/src/common/ini.c) on a test schema
  * holding every key type: each rejection with the exact line it names,
  * defaults, presence flags, --set overrides, and write/load round trips.
  */

@@ -13,7 +13,7 @@ extern "C" {
 #include <gsl/gsl_rng.h>
 
 #include "tdv/tdv_init.h"
-#include "../../core_c/src/init_internal.h"
+#include "../../core_c/src/init/init_internal.h"
 }
 
 namespace {

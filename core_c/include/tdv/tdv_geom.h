@@ -2,7 +2,7 @@
  * tdv_geom.h -- the geometric traits: a table of function pointers through
  * which the core makes every geometric decision and construction.
  *
- * CGAL's traits idea as GSL's vtable.  app/geom_cgal.c fills the table from
+ * CGAL's traits idea as GSL's vtable.  geom_cgal/geom_cgal.c fills the table from
  * the bridge (cgal_bridge/), with exact or plain-double predicates and exact
  * or double circumcentres; nothing else in the core sees the bridge.  The
  * plain-double predicates are NOT robust: they exist to measure what
@@ -84,7 +84,7 @@ typedef struct tdv_geom {
 } tdv_geom;
 
 /** Fill *g with the bridge's functions for the given modes.  Defined in
- *  app/geom_cgal.c (library tdv_geom_cgal), the only core file that sees the
+ *  geom_cgal/geom_cgal.c (library tdv_geom_cgal), the only core file that sees the
  *  bridge header. */
 void tdv_geom_cgal(tdv_geom *g, tdv_predicates p, tdv_constructions c);
 

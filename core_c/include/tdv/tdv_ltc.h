@@ -16,6 +16,7 @@
 #ifndef TDV_LTC_H
 #define TDV_LTC_H
 
+#include "tdv_ltc_threshold.h"
 #include "tdv_mesh.h"
 
 typedef struct tdv_ltc {
@@ -37,15 +38,6 @@ tdv_status tdv_ltc_triangle(const double a[2], const double b[2],
  *  f, naming it, with out[0..f) written. */
 tdv_status tdv_ltc_faces(const tdv_mesh *m, const tdv_geom *geo,
                          tdv_ltc *out /* [nf] */, tdv_err *err);
-
-/** Exact T1 threshold: the q of the right triangle with shape phase psi,
- *  q_T1(psi) = 1 / (2 cos((pi - psi) / 3)); 1/2 at psi = pi, 1 at psi = 0.
- *  Derivation in ltc.c. */
-double tdv_ltc_q_t1_exact(double psi);
-
-/** The paper's cubic fit of the threshold, q_T1(psi) = (1 + (1 - psi/pi)^3)/2
- *  (sec:mean_field). */
-double tdv_ltc_q_t1_fit(double psi);
 
 /** Averages over the n triangles of l[n] for which mask is NULL or
  *  mask[i] != 0: qbar = <q>, N = |<e^{2i phi}>| (unweighted nematic order),

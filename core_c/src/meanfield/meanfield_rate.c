@@ -27,7 +27,7 @@
 
 #include "internal.h"
 #include "meanfield_internal.h"
-#include "tdv/tdv_ltc.h"
+#include "tdv/tdv_ltc_threshold.h"
 
 /* Gauss-Legendre nodes in psi.  Every integrand is analytic on [0, pi]
    (nearest singularity of the exact threshold at psi = -pi/2); qbar and

@@ -10,7 +10,7 @@
  */
 #include "tdv/tdv_geom.h"
 
-#include "../src/internal.h"
+#include "internal.h"
 #include "tdvcg/tdvcg.h"
 
 static tdv_status from_bridge(tdvcg_status s, const tdvcg_error *be,

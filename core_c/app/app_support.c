@@ -1,6 +1,7 @@
 /*
- * cmd_args.c -- argument parsing and output folders shared by the scene
- * commands (run, meanfield, check).
+ * app_support.c -- what the subcommands and the benchmarks share: exit
+ * codes, error reports, argument parsing of the scene commands (run,
+ * meanfield, check) and output folders.
  */
 #include <errno.h>
 #include <stdio.h>
@@ -8,6 +9,21 @@
 #include <sys/stat.h>
 
 #include "app.h"
+
+int tdv_app_exit_code(tdv_status s, int reading_input) {
+  if (s == TDV_OK) return TDV_EXIT_OK;
+  if (s == TDV_EPARSE) return TDV_EXIT_USAGE;
+  if (reading_input && (s == TDV_EINVAL || s == TDV_EIO || s == TDV_EDEGEN || s == TDV_ERANGE))
+    return TDV_EXIT_USAGE;
+  return TDV_EXIT_FAILED;
+}
+
+void tdv_app_report(const char *cmd, tdv_status s, const tdv_err *err) {
+  if (err && err->msg[0])
+    fprintf(stderr, "tdv %s: %s\n", cmd, err->msg);
+  else
+    fprintf(stderr, "tdv %s: %s\n", cmd, tdv_strerror(s));
+}
 
 int tdv_app_parse_args(int argc, char **argv, int from_run_allowed, tdv_app_args *a) {
   const char *cmd = argv[0];
