@@ -128,7 +128,8 @@ static tdv_status run(const tdv_scene *sc, run_files *rf, int *failed_in_step, t
     path_in(rf, "final.mesh", path);
     if (w == TDV_OK)
       w = tdv_mesh_io_write_path(path, tdv_sim_mesh(sim), tdv_sim_fields(sim),
-                                 tdv_sim_cell_vertices(sim), tdv_revision(), &werr);
+                                 tdv_sim_cell_vertices(sim), tdv_sim_ring(sim),
+                                 tdv_revision(), &werr);
     if (w == TDV_OK && sc->pictures) {
       snprintf(title, sizeof title, "t = %.3g tau, mean q = %.3f, N = %.3f", last.t, last.q,
                last.N);

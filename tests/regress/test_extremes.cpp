@@ -46,6 +46,7 @@ namespace fs = std::filesystem;
 namespace {
 
 using tdvt::mesh_ptr;
+using tdvt::ring_of;
 
 // ---- small owners and tables --------------------------------------------
 
@@ -149,7 +150,8 @@ void write_mesh(const std::string &path, const tdv_mesh *m, const tdv_fields *f)
   std::vector<double> cc(2 * (size_t)m->nf);
   tdv_err err{};
   tdv_status st = tdv_voronoi_vertices(m, &geo().exact, cc.data(), &err);
-  if (st == TDV_OK) st = tdv_mesh_io_write_path(path.c_str(), m, f, cc.data(), "test", &err);
+  if (st == TDV_OK)
+    st = tdv_mesh_io_write_path(path.c_str(), m, f, cc.data(), ring_of(m).data(), "test", &err);
   INFO(err.msg);
   REQUIRE(st == TDV_OK);
 }
@@ -172,11 +174,12 @@ struct stepper {
   std::unique_ptr<tdv_flatten_ws, ws_free> ws;
   std::vector<double> lbar, xprev, yprev;
   std::vector<int64_t> last_flip;
+  std::vector<unsigned char> ring;  // static: fixed at construction, as sim.c
   int64_t step = 0, flips = 0;
 
   // The options exactly as sim.c's configure() derives them from sc.
   stepper(const tdv_mesh *m0, const tdv_fields *f0, const tdv_scene &sc, const tdv_geom *geo_)
-      : m(clone(m0)), f(clone_fields(f0)), g(geo_), relax(sc.relax) {
+      : m(clone(m0)), f(clone_fields(f0)), g(geo_), relax(sc.relax), ring(ring_of(m0)) {
     tension = tdv_tension_opts_default();
     tension.law = sc.law == TDV_SCENE_LAW_POWER ? TDV_LAW_POWER : TDV_LAW_POWER_CUTOFF;
     tension.n = sc.n;
@@ -197,7 +200,7 @@ struct stepper {
   tdv_status feedback(tdv_err *err) {
     xprev.assign(m->x, m->x + m->nv);
     yprev.assign(m->y, m->y + m->nv);
-    return tdv_tension_step(m.get(), f.get(), &tension, err);
+    return tdv_tension_step(m.get(), f.get(), ring.data(), &tension, err);
   }
   tdv_status flatten_relax(tdv_err *err) {
     tdv_flatten_report rep;
@@ -968,8 +971,9 @@ TEST_CASE("`tdv run`: a flattening that inverts a triangle exits 1 naming step, 
   // The last good state is the start, bit for bit (positions, tensions).
   tdv_mesh *m0 = nullptr, *m1 = nullptr;
   tdv_fields *f0 = nullptr, *f1 = nullptr;
-  REQUIRE(tdv_mesh_io_read(mesh.c_str(), &m0, &f0, nullptr) == TDV_OK);
-  REQUIRE(tdv_mesh_io_read((dir + "/out/final.mesh").c_str(), &m1, &f1, nullptr) == TDV_OK);
+  REQUIRE(tdv_mesh_io_read(mesh.c_str(), &m0, &f0, nullptr, nullptr) == TDV_OK);
+  REQUIRE(tdv_mesh_io_read((dir + "/out/final.mesh").c_str(), &m1, &f1, nullptr, nullptr) ==
+          TDV_OK);
   mesh_ptr g0(m0), g1(m1);
   fields_ptr h0(f0), h1(f1);
   CHECK(std::equal(m0->x, m0->x + m0->nv, m1->x));

@@ -123,6 +123,42 @@ TEST_CASE("with threshold 0 no interior edge violates Delaunay after any T1 stag
   }
 }
 
+TEST_CASE("the static boundary ring keeps its t = 0 faces; the dynamic one follows the topology",
+          "[regress][run]") {
+  // [passive] ring = static fixes the homeostatic faces at t = 0 by face id
+  // (face ids survive flips; reference §6.3); dynamic recomputes "faces
+  // touching a boundary vertex" before every feedback step.  On a sheared
+  // lattice, flips next to the boundary change which faces touch it, so the
+  // two rules part: the static ring must still be the t = 0 set while the
+  // topology's own ring differs from it.
+  tdv_geom geo = tdvt::exact_geom();
+  for (int mode : {TDV_RING_STATIC, TDV_RING_DYNAMIC}) {
+    tdv_scene sc = small_scene(TDV_INITIAL_LATTICE);
+    sc.ring = mode;
+    tdv_err err{};
+    std::unique_ptr<tdv_sim, sim_free> sim(tdv_sim_alloc(&sc, &geo, &err));
+    REQUIRE(sim);
+    const tdv_mesh *m = tdv_sim_mesh(sim.get());
+    const std::vector<unsigned char> ring0 = tdvt::ring_of(m);
+    CHECK(std::equal(ring0.begin(), ring0.end(), tdv_sim_ring(sim.get())));
+    for (int k = 0; k < 200; k++) REQUIRE(tdv_sim_step(sim.get(), &err) == TDV_OK);
+    const std::vector<unsigned char> now = tdvt::ring_of(m);
+    REQUIRE(now != ring0);  // flips touched the ring: the test can tell the modes apart
+    const unsigned char *used = tdv_sim_ring(sim.get());
+    const std::vector<unsigned char> ring(used, used + m->nf);
+    if (mode == TDV_RING_STATIC) CHECK(ring == ring0);
+    // The dynamic ring was taken before the last step's T1 stage; one more
+    // step with no flip would make them equal, so compare what it promises:
+    // it is the rule applied to the topology at the start of that step.
+    if (mode == TDV_RING_DYNAMIC) {
+      tdv_idx nflips = 0;
+      (void)tdv_sim_last_flips(sim.get(), &nflips);
+      if (nflips == 0) CHECK(ring == now);
+      CHECK(ring != ring0);
+    }
+  }
+}
+
 TEST_CASE("an unperturbed, unsheared lattice is a fixed point", "[regress][run]") {
   // All tensions equal: every g_i is equal, the mean-subtracted increment is
   // exactly 0, targets stay compatible and the flattening has nothing to do;

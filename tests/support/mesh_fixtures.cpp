@@ -6,6 +6,10 @@
 #include <cmath>
 #include <cstring>
 
+extern "C" {
+#include "tdv/tdv_tension.h"
+}
+
 namespace tdvt {
 
 tri_list lattice(int nx, int ny, double a) {
@@ -74,6 +78,12 @@ bool same_mesh(const tdv_mesh *a, const tdv_mesh *b) {
          !std::memcmp(a->he_orig, b->he_orig, nhe * sizeof(tdv_idx)) &&
          !std::memcmp(a->he_face, b->he_face, nhe * sizeof(tdv_idx)) &&
          !std::memcmp(a->face_he, b->face_he, nf * sizeof(tdv_idx));
+}
+
+std::vector<unsigned char> ring_of(const tdv_mesh *m) {
+  std::vector<unsigned char> ring((size_t)m->nf);
+  tdv_tension_ring(m, ring.data());
+  return ring;
 }
 
 } // namespace tdvt

@@ -58,6 +58,10 @@ bool same_mesh(const tdv_mesh *a, const tdv_mesh *b);
 /** The exact geometry table: exact predicates, exact constructions. */
 tdv_geom exact_geom();
 
+/** The homeostatic boundary ring of m's current topology
+ *  (tdv_tension_ring): [nf], 1 for a face touching the boundary. */
+std::vector<unsigned char> ring_of(const tdv_mesh *m);
+
 } // namespace tdvt
 
 #endif /* TDVT_MESH_FIXTURES_H */

@@ -350,7 +350,7 @@ TEST_CASE("after a feedback step the solve converges to gtol and reports truly",
   fields_ptr f(tdv_fields_alloc(2 * m->ne, nullptr));
   tdv_fields_set_geometric(f.get(), m.get());
   tdv_tension_opts to = tdv_tension_opts_default();
-  REQUIRE(tdv_tension_step(m.get(), f.get(), &to, nullptr) == TDV_OK);
+  REQUIRE(tdv_tension_step(m.get(), f.get(), tdvt::ring_of(m.get()).data(), &to, nullptr) == TDV_OK);
   ws_ptr ws = make_ws(m.get());
   tdv_geom geo = tdvt::exact_geom();
   tdv_flatten_opts o = tdv_flatten_opts_default();
@@ -506,7 +506,7 @@ TEST_CASE("the cached solver across time steps: as a fresh one and as Cholesky",
   std::vector<double> lbar(m->ne);
   for (int step = 0; step < 4; step++) {
     INFO("step " << step);
-    REQUIRE(tdv_tension_step(m.get(), f.get(), &to, nullptr) == TDV_OK);
+    REQUIRE(tdv_tension_step(m.get(), f.get(), tdvt::ring_of(m.get()).data(), &to, nullptr) == TDV_OK);
     REQUIRE(tdv_flatten_targets(m.get(), f.get(), lbar.data(), nullptr) == TDV_OK);
     const std::vector<double> x0(m->x, m->x + m->nv), y0(m->y, m->y + m->nv);
     std::vector<double> res[3][2];

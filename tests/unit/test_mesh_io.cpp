@@ -54,6 +54,7 @@ struct sample {
   tdvt::mesh_ptr m;
   fields_ptr f;
   std::vector<double> cc;
+  std::vector<unsigned char> ring;
 };
 
 sample make_sample(int nx = 7, int ny = 6) {
@@ -69,6 +70,8 @@ sample make_sample(int nx = 7, int ny = 6) {
     s.f->T[h] *= 1.0 + 0.01 * h / 3.0;  // thirds do not print short
     s.f->Tp[h] = 0.1 / (h + 3.0);
   }
+  s.ring.resize((size_t)s.m->nf);
+  for (tdv_idx fc = 0; fc < s.m->nf; ++fc) s.ring[fc] = (unsigned char)(fc % 3 == 1);
   return s;
 }
 
@@ -83,20 +86,24 @@ void write(const std::string &path, const sample &s) {
   tdv_err err{};
   INFO(err.msg);
   REQUIRE(tdv_mesh_io_write_path(path.c_str(), s.m.get(), s.f.get(), s.cc.data(),
-                                 "test-rev", &err) == TDV_OK);
+                                 s.ring.data(), "test-rev", &err) == TDV_OK);
 }
 
 sample read(const std::string &path) {
   tdv_mesh *m = nullptr;
   tdv_fields *f = nullptr;
+  tdv_mesh_io_faces faces;
   tdv_err err{};
-  const tdv_status st = tdv_mesh_io_read(path.c_str(), &m, &f, &err);
+  const tdv_status st = tdv_mesh_io_read(path.c_str(), &m, &f, &faces, &err);
   INFO(err.msg);
   REQUIRE(st == TDV_OK);
   sample s;
   s.m.reset(m);
   s.f.reset(f);
-  s.cc = circumcentres(m);
+  s.cc.assign(faces.cell_vertices, faces.cell_vertices + 2 * m->nf);
+  s.ring.assign(faces.ring, faces.ring + m->nf);
+  tdv_mesh_io_faces_free(&faces);
+  tdv_mesh_io_faces_free(nullptr);
   return s;
 }
 
@@ -130,9 +137,13 @@ TEST_CASE("mesh file round trip: same bytes, same positions and tensions",
   CHECK(std::memcmp(r.m->he_orig, s.m->he_orig, sizeof(tdv_idx) * 2 * s.m->ne) == 0);
   CHECK(std::memcmp(r.m->he_face, s.m->he_face, sizeof(tdv_idx) * 2 * s.m->ne) == 0);
   CHECK(std::memcmp(r.m->face_he, s.m->face_he, sizeof(tdv_idx) * s.m->nf) == 0);
+  // The per-face state comes back as written: cell vertices to the bit, and
+  // the ring flags (every third face, not the boundary rule's).
+  CHECK(std::memcmp(r.cc.data(), s.cc.data(), sizeof(double) * 2 * s.m->nf) == 0);
+  CHECK(r.ring == s.ring);
   // The header names the version and the revision.
   const std::string text = slurp(a.path);
-  CHECK(text.rfind("# tdv mesh 1\n# revision test-rev\n", 0) == 0);
+  CHECK(text.rfind("# tdv mesh 2\n# revision test-rev\n", 0) == 0);
   CHECK(text.find("nan") == std::string::npos);
 }
 
@@ -195,7 +206,10 @@ TEST_CASE("mesh file parse errors name file:line", "[unit][mesh_io]") {
     tdv_mesh *m = reinterpret_cast<tdv_mesh *>(1);
     tdv_fields *f = reinterpret_cast<tdv_fields *>(1);
     tdv_err err{};
-    CHECK(tdv_mesh_io_read(bad.path.c_str(), &m, &f, &err) == TDV_EPARSE);
+    tdv_mesh_io_faces faces;
+    CHECK(tdv_mesh_io_read(bad.path.c_str(), &m, &f, &faces, &err) == TDV_EPARSE);
+    CHECK(faces.cell_vertices == nullptr);
+    CHECK(faces.ring == nullptr);
     CHECK(m == nullptr);
     CHECK(f == nullptr);
     const std::string where = "mesh_io " + bad.path + ":" + std::to_string(want) + ": ";
@@ -211,7 +225,11 @@ TEST_CASE("mesh file parse errors name file:line", "[unit][mesh_io]") {
   SECTION("bad number") {
     expect(with(vline + 4, "3 1.5x 0 0 0 0"), vline + 4, "x '1.5x' is not a finite number");
     expect(with(vline + 4, "3 nan 0 0 0 0"), vline + 4, "not a finite number");
-    expect(with(fline + 1, "0 0 1 2.5 0 0"), fline + 1, "vertex '2.5' is not an integer");
+    expect(with(fline + 1, "0 0 1 2.5 0 0 0"), fline + 1, "vertex '2.5' is not an integer");
+    expect(with(fline + 1, lines[fline].substr(0, lines[fline].size() - 1) + "2"), fline + 1,
+           "ring '2' is not an integer in [0, 1]");
+    expect(with(fline + 1, lines[fline].substr(0, lines[fline].rfind(' '))), fline + 1,
+           "faces record has 6 fields, expected 7");
   }
   SECTION("wrong count") {
     expect(with(vline, "vertices " + std::to_string(nv + 1)), fline,
@@ -231,7 +249,7 @@ TEST_CASE("mesh file parse errors name file:line", "[unit][mesh_io]") {
     expect(with(fline, "triangles " + std::to_string(s.m->nf)), fline,
            "unknown section 'triangles'");
     expect(with(vline, "faces 3"), vline, "section 'faces' where 'vertices' belongs");
-    expect(with(1, "# tdv mesh 2"), 1, "format version 2");
+    expect(with(1, "# tdv mesh 1"), 1, "format version 1; this build reads version 2");
     expect(with(1, "vertices 3"), 1, "not a tdv mesh file");
     expect(with(vline + 1, "# a comment"), vline + 1, "comment inside a section");
     expect(with(vline + 1, ""), vline + 1, "empty line");
@@ -264,29 +282,29 @@ TEST_CASE("mesh file I/O errors", "[unit][mesh_io]") {
   tdv_err err{};
   tdv_mesh *m = nullptr;
   tdv_fields *f = nullptr;
-  CHECK(tdv_mesh_io_read("/nonexistent/final.mesh", &m, &f, &err) == TDV_EIO);
+  CHECK(tdv_mesh_io_read("/nonexistent/final.mesh", &m, &f, nullptr, &err) == TDV_EIO);
   CHECK(std::string(err.msg).find("/nonexistent/final.mesh") != std::string::npos);
-  CHECK(tdv_mesh_io_read(nullptr, &m, &f, &err) == TDV_EINVAL);
+  CHECK(tdv_mesh_io_read(nullptr, &m, &f, nullptr, &err) == TDV_EINVAL);
   CHECK(tdv_mesh_io_write_path("/nonexistent/dir/final.mesh", s.m.get(), s.f.get(),
-                               s.cc.data(), "r", &err) == TDV_EIO);
+                               s.cc.data(), nullptr, "r", &err) == TDV_EIO);
   temp_path p;
   CHECK(tdv_mesh_io_write_path(p.path.c_str(), s.m.get(), s.f.get(), s.cc.data(),
-                               "two\nlines", &err) == TDV_EINVAL);
-  CHECK(tdv_mesh_io_write(nullptr, s.m.get(), s.f.get(), s.cc.data(), "r", &err) ==
+                               nullptr, "two\nlines", &err) == TDV_EINVAL);
+  CHECK(tdv_mesh_io_write(nullptr, s.m.get(), s.f.get(), s.cc.data(), nullptr, "r", &err) ==
         TDV_EINVAL);
   fields_ptr small(tdv_fields_alloc(4, nullptr));
-  CHECK(tdv_mesh_io_write_path(p.path.c_str(), s.m.get(), small.get(), s.cc.data(), "r",
-                               &err) == TDV_EINVAL);
+  CHECK(tdv_mesh_io_write_path(p.path.c_str(), s.m.get(), small.get(), s.cc.data(), nullptr,
+                               "r", &err) == TDV_EINVAL);
   s.f->T[5] = NAN;
-  CHECK(tdv_mesh_io_write_path(p.path.c_str(), s.m.get(), s.f.get(), s.cc.data(), "r",
-                               &err) == TDV_ERANGE);
+  CHECK(tdv_mesh_io_write_path(p.path.c_str(), s.m.get(), s.f.get(), s.cc.data(), nullptr,
+                               "r", &err) == TDV_ERANGE);
   CHECK(std::string(err.msg).find("half-edge 5") != std::string::npos);
   CHECK(slurp(p.path).empty());  // nothing written before the check
   // A full device: the write fails at flush time.
   FILE *full = std::fopen("/dev/full", "w");
   if (full) {
     s.f->T[5] = 1.0;
-    CHECK(tdv_mesh_io_write(full, s.m.get(), s.f.get(), s.cc.data(), "r", &err) == TDV_EIO);
+    CHECK(tdv_mesh_io_write(full, s.m.get(), s.f.get(), s.cc.data(), nullptr, "r", &err) == TDV_EIO);
     std::fclose(full);
   }
 }

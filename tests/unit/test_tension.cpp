@@ -240,7 +240,7 @@ TEST_CASE("Euler step: perimeter of every face conserved over 1000 steps",
   double worst = 0;
   for (int s = 0; s < 1000; s++) {
     for (tdv_idx fc = 0; fc < m->nf; fc++) P[fc] = perimeter(m.get(), f.get(), fc);
-    REQUIRE(tdv_tension_step(m.get(), f.get(), &o, nullptr) == TDV_OK);
+    REQUIRE(tdv_tension_step(m.get(), f.get(), tdvt::ring_of(m.get()).data(), &o, nullptr) == TDV_OK);
     for (tdv_idx fc = 0; fc < m->nf; fc++)
       worst = std::fmax(worst, std::fabs(perimeter(m.get(), f.get(), fc) - P[fc]) / P[fc]);
   }
@@ -263,7 +263,7 @@ TEST_CASE("Euler step: equal tensions on the equilateral lattice are a fixed poi
     tdv_tension_opts o = tdv_tension_opts_default();
     o.law = law;
     for (int s = 0; s < 10; s++)
-      REQUIRE(tdv_tension_step(m.get(), f.get(), &o, nullptr) == TDV_OK);
+      REQUIRE(tdv_tension_step(m.get(), f.get(), tdvt::ring_of(m.get()).data(), &o, nullptr) == TDV_OK);
     for (tdv_idx h = 0; h < f->nhe; h++) {
       CHECK(f->T[h] == 1.0);
       CHECK(f->Tp[h] == 0.0);
@@ -284,7 +284,7 @@ TEST_CASE("Euler step: one step is T + dt * rhs, face by face", "[unit][tension]
   tdv_tension_opts o = tdv_tension_opts_default();
   o.source_strength = 0.3;
   o.source_angle = 1.0;
-  REQUIRE(tdv_tension_step(m.get(), f.get(), &o, nullptr) == TDV_OK);
+  REQUIRE(tdv_tension_step(m.get(), f.get(), tdvt::ring_of(m.get()).data(), &o, nullptr) == TDV_OK);
   for (tdv_idx fc = 0; fc < m->nf; fc++) {
     tdv_idx h[3] = {m->face_he[fc], 0, 0};
     h[1] = m->he_next[h[0]];
@@ -329,29 +329,29 @@ TEST_CASE("Euler step errors leave the fields unchanged", "[unit][tension]") {
     return true;
   };
   o.dt = 0.1;
-  CHECK(tdv_tension_step(m.get(), f.get(), &o, &err) == TDV_ERANGE);
+  CHECK(tdv_tension_step(m.get(), f.get(), tdvt::ring_of(m.get()).data(), &o, &err) == TDV_ERANGE);
   CHECK(std::string(err.msg).find("half-edge " + std::to_string(hs)) != std::string::npos);
   CHECK(unchanged());
   o.dt = 0.0;
-  CHECK(tdv_tension_step(m.get(), f.get(), &o, &err) == TDV_EINVAL);
+  CHECK(tdv_tension_step(m.get(), f.get(), tdvt::ring_of(m.get()).data(), &o, &err) == TDV_EINVAL);
   o = tdv_tension_opts_default();
   f->T[hs] = -1.0;  // an input tension <= 0
-  CHECK(tdv_tension_step(m.get(), f.get(), &o, &err) == TDV_EINVAL);
+  CHECK(tdv_tension_step(m.get(), f.get(), tdvt::ring_of(m.get()).data(), &o, &err) == TDV_EINVAL);
   CHECK(std::string(err.msg).find("half-edge " + std::to_string(hs)) != std::string::npos);
   f->T[hs] = 0.01;
   f->Tp[hs] = 1e308;  // -6 Tp overflows
-  CHECK(tdv_tension_step(m.get(), f.get(), &o, &err) == TDV_ERANGE);
+  CHECK(tdv_tension_step(m.get(), f.get(), tdvt::ring_of(m.get()).data(), &o, &err) == TDV_ERANGE);
   f->Tp[hs] = 0.0;
   CHECK(unchanged());
   fields_ptr small(tdv_fields_alloc(4, nullptr));
-  CHECK(tdv_tension_step(m.get(), small.get(), &o, &err) == TDV_EINVAL);
-  CHECK(tdv_tension_step(nullptr, f.get(), &o, &err) == TDV_EINVAL);
+  CHECK(tdv_tension_step(m.get(), small.get(), tdvt::ring_of(m.get()).data(), &o, &err) == TDV_EINVAL);
+  CHECK(tdv_tension_step(nullptr, f.get(), nullptr, &o, &err) == TDV_EINVAL);
   // A source needs edge directions: two coincident vertices of an active
   // face give TDV_EDEGEN.
   o.source_strength = 1.0;
   const tdv_idx a = m->he_orig[hs], b = tdv_mesh_he_dest(m.get(), hs);
   m->x[b] = m->x[a];
   m->y[b] = m->y[a];
-  CHECK(tdv_tension_step(m.get(), f.get(), &o, &err) == TDV_EDEGEN);
+  CHECK(tdv_tension_step(m.get(), f.get(), tdvt::ring_of(m.get()).data(), &o, &err) == TDV_EDEGEN);
   CHECK(unchanged());
 }

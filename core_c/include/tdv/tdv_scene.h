@@ -25,6 +25,11 @@ typedef enum tdv_initial_kind {
   TDV_INITIAL_FILE = 2        /* a final.mesh of an earlier run */
 } tdv_initial_kind;
 
+typedef enum tdv_ring_mode {
+  TDV_RING_STATIC = 0, /* the faces touching the boundary at t = 0, by id */
+  TDV_RING_DYNAMIC = 1 /* the faces touching the boundary, every step */
+} tdv_ring_mode;
+
 typedef enum tdv_tension_law_choice {
   TDV_SCENE_LAW_POWER_CUTOFF = 0, /* g = T^n - cutoff T^(n+1) - rate Tp (code) */
   TDV_SCENE_LAW_POWER = 1         /* f = Tbar (T / Tbar)^n (paper) */
@@ -55,6 +60,7 @@ typedef struct tdv_scene {
   double cutoff;     /* saturation coefficient of power_cutoff */
   /* [passive] */
   double passive_rate; /* 1/tau: decay of passive tension, homeostasis rate */
+  int ring;            /* tdv_ring_mode of the homeostatic boundary ring */
   /* [t1] */
   double t1_threshold; /* 0: exact in-circle; > 0: signed length <= value */
   int t1_refractory;   /* steps before a flipped edge may flip again */

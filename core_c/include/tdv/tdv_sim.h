@@ -88,6 +88,11 @@ const tdv_mesh *tdv_sim_mesh(const tdv_sim *s);
 const tdv_fields *tdv_sim_fields(const tdv_sim *s);
 int64_t tdv_sim_step_count(const tdv_sim *s);
 
+/** The homeostatic boundary ring ([nf], 1 = in the ring) that the last
+ *  step used: fixed at t = 0 ([passive] ring = static) or the faces
+ *  touching the boundary then (dynamic). */
+const unsigned char *tdv_sim_ring(const tdv_sim *s);
+
 /** Cell vertices (circumcentres, [2nf]) and face LTCs ([nf]) of the state
  *  at the last tdv_sim_measure. */
 const double *tdv_sim_cell_vertices(const tdv_sim *s);

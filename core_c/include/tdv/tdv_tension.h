@@ -58,9 +58,16 @@ tdv_tension_opts tdv_tension_opts_default(void);
  *  TDV_EINVAL naming the first bad field. */
 tdv_status tdv_tension_opts_check(const tdv_tension_opts *opt, tdv_err *err);
 
-/** 1 when face f belongs to the homeostatic boundary ring: one of its three
- *  vertices lies on the boundary (reference §1.1, Face.is_bdry).  O(1). */
+/** 1 when face f belongs to the homeostatic boundary ring by the
+ *  reference's rule: one of its three vertices lies on the boundary
+ *  (reference §1.1, Face.is_bdry; §6.3 passive_faces).  O(1). */
 int tdv_tension_face_homeostatic(const tdv_mesh *m, tdv_idx f);
+
+/** ring[f] = tdv_tension_face_homeostatic(m, f) for every face: the ring
+ *  of the current topology.  A run fixes it once at t = 0 by face id (face
+ *  ids survive flips; [passive] ring = static, the reference's) or
+ *  recomputes it every step (ring = dynamic).  O(nf). */
+void tdv_tension_ring(const tdv_mesh *m, unsigned char *ring /* [nf] */);
 
 /** Right-hand side of one triangle: the rates dT[3] and dTp[3] (per tau) of
  *  the tensions T[3] (> 0) and Tp[3] of its three edges, by the law of opt
@@ -83,8 +90,8 @@ tdv_status tdv_tension_rhs(const tdv_tension_opts *opt, int homeostatic,
 /** One explicit Euler step of length opt->dt: every face, in id order,
  *  writes T_i += dt dT_i and Tp_i += dt dTp_i onto its own three half-edges
  *  (face_he[f], its next, its next's next), with the rates of
- *  tdv_tension_rhs (edge vectors from the mesh positions; homeostatic by
- *  tdv_tension_face_homeostatic).  Boundary half-edges (no face) are not
+ *  tdv_tension_rhs (edge vectors from the mesh positions; face f
+ *  homeostatic when ring[f] != 0; ring NULL: no face is).  Boundary half-edges (no face) are not
  *  written.  Each face's sum of its three T is conserved to round-off.
  *  Errors: TDV_EINVAL (bad opt, f->nhe != 2 m->ne, or a bad input tension
  *  naming the half-edge), TDV_EDEGEN (zero-length edge with a source),
@@ -93,6 +100,7 @@ tdv_status tdv_tension_rhs(const tdv_tension_opts *opt, int homeostatic,
  *  computed and checked before any is written, so f is unchanged on
  *  failure.  Deterministic (each face reads only what it writes).  O(nf). */
 tdv_status tdv_tension_step(const tdv_mesh *m, tdv_fields *f,
+                            const unsigned char *ring /* [nf] or NULL */,
                             const tdv_tension_opts *opt, tdv_err *err);
 
 #endif /* TDV_TENSION_H */

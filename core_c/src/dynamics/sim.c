@@ -31,6 +31,7 @@ struct tdv_sim {
   tdv_mesh *mesh, *backup;     /* current state, and the state before the step */
   tdv_fields *fields, *backup_fields;
 
+  unsigned char *ring;         /* [nf] homeostatic boundary ring ([passive] ring) */
   tdv_tension_opts tension;
   tdv_flatten_opts flatten;
   tdv_flatten_ws *flatten_ws;
@@ -55,6 +56,7 @@ const tdv_mesh *tdv_sim_mesh(const tdv_sim *s) { return s->mesh; }
 const tdv_fields *tdv_sim_fields(const tdv_sim *s) { return s->fields; }
 int64_t tdv_sim_step_count(const tdv_sim *s) { return s->step; }
 const double *tdv_sim_cell_vertices(const tdv_sim *s) { return s->cc; }
+const unsigned char *tdv_sim_ring(const tdv_sim *s) { return s->ring; }
 
 void tdv_sim_set_hook(tdv_sim *s, tdv_sim_hook fn, void *ctx) {
   s->hook = fn;
@@ -93,11 +95,17 @@ static void configure(tdv_sim *s) {
   s->t1.refractory = sc->t1_refractory;
 }
 
-/* The initial tension triangulation and its tensions. */
+/* The initial tension triangulation, its tensions and its boundary ring:
+   a mesh file brings the ring it was written with (a static ring stays the
+   one of its t = 0); a new patch takes the faces touching its boundary. */
 static tdv_status build_initial(tdv_sim *s, tdv_err *err) {
   const tdv_scene *sc = &s->scene;
   if (sc->initial_kind == TDV_INITIAL_FILE) {
-    tdv_status st = tdv_mesh_io_read(sc->file, &s->mesh, &s->fields, err);
+    tdv_mesh_io_faces faces;
+    tdv_status st = tdv_mesh_io_read(sc->file, &s->mesh, &s->fields, &faces, err);
+    s->ring = faces.ring;
+    faces.ring = NULL;
+    tdv_mesh_io_faces_free(&faces);
     return st;
   }
   {
@@ -113,8 +121,10 @@ static tdv_status build_initial(tdv_sim *s, tdv_err *err) {
     s->mesh = tdv_init_build(&o, s->geo, s->rng, err);
     if (!s->mesh) return err ? err->code : TDV_EINVAL;
     s->fields = tdv_fields_alloc(2 * s->mesh->ne, err);
-    if (!s->fields) return TDV_ENOMEM;
+    s->ring = tdvi_calloc((size_t)s->mesh->nf, 1, "boundary ring", err);
+    if (!s->fields || !s->ring) return TDV_ENOMEM;
     tdv_fields_set_geometric(s->fields, s->mesh);
+    tdv_tension_ring(s->mesh, s->ring);
   }
   return TDV_OK;
 }
@@ -174,6 +184,7 @@ void tdv_sim_free(tdv_sim *s) {
   tdv_mesh_free(s->backup);
   tdv_fields_free(s->fields);
   tdv_fields_free(s->backup_fields);
+  free(s->ring);
   tdv_flatten_ws_free(s->flatten_ws);
   tdv_measure_ws_free(s->measure);
   tdv_t1_ws_free(s->t1_ws);
@@ -245,8 +256,13 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
   copy_state(s->backup, s->backup_fields, s->mesh, s->fields);
 
   enter_stage(s, TDV_STAGE_TENSION);
-  /* 1. Feedback on each triangle's own half-edge tensions (eq:tension-dyn). */
-  st = tdv_tension_step(s->mesh, s->fields, &s->tension, err);
+  /* 1. Feedback on each triangle's own half-edge tensions (eq:tension-dyn);
+        the boundary ring is homeostatic.  A dynamic ring follows the
+        topology; the static one (the reference's) was fixed at t = 0.  The
+        ring changes only through the T1 stage, so a failed step leaves a
+        dynamic ring that the next step recomputes identically. */
+  if (s->scene.ring == TDV_RING_DYNAMIC) tdv_tension_ring(s->mesh, s->ring);
+  st = tdv_tension_step(s->mesh, s->fields, s->ring, &s->tension, err);
   if (st != TDV_OK) return stage_failed(s, "tension", st, err);
   /* 2. Flattening: positions fit the mean of the two half-edge targets. */
   enter_stage(s, TDV_STAGE_FLATTEN);

@@ -65,6 +65,10 @@ int tdv_tension_face_homeostatic(const tdv_mesh *m, tdv_idx f) {
   return 0;
 }
 
+void tdv_tension_ring(const tdv_mesh *m, unsigned char *ring) {
+  for (tdv_idx f = 0; f < m->nf; f++) ring[f] = (unsigned char)tdv_tension_face_homeostatic(m, f);
+}
+
 /* ---- one triangle -------------------------------------------------------- */
 
 static double power(double x, double n) {
@@ -187,7 +191,8 @@ tdv_status tdv_tension_rhs(const tdv_tension_opts *opt, int homeostatic,
 /* New T and Tp of the three half-edges h[3] of face f after one step,
  * checked finite and (for T) positive; nothing written to the fields. */
 static tdv_status face_new(const tdv_mesh *m, const tdv_fields *fl,
-                           const tdv_tension_opts *o, tdv_idx f, tdv_idx h[3],
+                           const unsigned char *ring, const tdv_tension_opts *o,
+                           tdv_idx f, tdv_idx h[3],
                            double Tn[3], double Tpn[3], tdv_err *err) {
   double T[3], Tp[3], edge[6], dT[3], dTp[3];
   const int src = o->source_strength > 0.0; /* edge vectors only then */
@@ -204,7 +209,7 @@ static tdv_status face_new(const tdv_mesh *m, const tdv_fields *fl,
     edge[2 * i] = src ? m->x[b] - m->x[a] : 0.0;
     edge[2 * i + 1] = src ? m->y[b] - m->y[a] : 0.0;
   }
-  why = rates(o, tdv_tension_face_homeostatic(m, f), T, Tp, src ? edge : NULL,
+  why = rates(o, ring && ring[f], T, Tp, src ? edge : NULL,
               dT, dTp, &bad);
   if (why != RATES_OK) {
     snprintf(where, sizeof where, "face %d half-edge %d: ", (int)f, (int)h[bad]);
@@ -226,6 +231,7 @@ static tdv_status face_new(const tdv_mesh *m, const tdv_fields *fl,
 }
 
 tdv_status tdv_tension_step(const tdv_mesh *m, tdv_fields *f,
+                            const unsigned char *ring,
                             const tdv_tension_opts *opt, tdv_err *err) {
   tdv_idx h[3];
   double Tn[3], Tpn[3];
@@ -239,9 +245,9 @@ tdv_status tdv_tension_step(const tdv_mesh *m, tdv_fields *f,
    * A face reads only its own half-edges, which no other face writes, so the
    * two passes see the same inputs and f is untouched unless all succeed. */
   for (tdv_idx face = 0; face < m->nf; face++)
-    if ((st = face_new(m, f, opt, face, h, Tn, Tpn, err)) != TDV_OK) return st;
+    if ((st = face_new(m, f, ring, opt, face, h, Tn, Tpn, err)) != TDV_OK) return st;
   for (tdv_idx face = 0; face < m->nf; face++) {
-    (void)face_new(m, f, opt, face, h, Tn, Tpn, NULL);
+    (void)face_new(m, f, ring, opt, face, h, Tn, Tpn, NULL);
     for (int i = 0; i < 3; i++) {
       f->T[h[i]] = Tn[i];
       f->Tp[h[i]] = Tpn[i];

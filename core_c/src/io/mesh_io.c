@@ -23,7 +23,7 @@
  * characters, so 4095 leaves room for long comments only. */
 #define MESH_IO_LINE 4096
 
-/* Most fields a record has (a vertex or half-edge record has 6). */
+/* Most fields a record has (a face record has 7). */
 #define MESH_IO_MAX_FIELDS 8
 
 static const char *const kSections[3] = {"vertices", "faces", "half-edges"};
@@ -53,8 +53,9 @@ static tdv_status check_finite(const tdv_mesh *m, const tdv_fields *f,
 
 /* The records; returns 0 when a write failed. */
 static int write_body(FILE *fp, const tdv_mesh *m, const tdv_fields *f,
-                      const double *cc, const double *cx, const double *cy,
-                      const unsigned char *is_cell, const char *revision) {
+                      const double *cc, const unsigned char *ring, const double *cx,
+                      const double *cy, const unsigned char *is_cell,
+                      const char *revision) {
   int ok = 1;
   tdv_idx i;
   ok &= fprintf(fp,
@@ -65,7 +66,8 @@ static int write_body(FILE *fp, const tdv_mesh *m, const tdv_fields *f,
                 "# cell space: cx cy = area centroid of the Voronoi cell "
                 "(cell 1), or x y for a boundary vertex (cell 0)\n"
                 "# faces counter-clockwise from v0 = origin of face_he; ccx ccy "
-                "= circumcentre = cell vertex\n"
+                "= cell vertex (the circumcentre in the Voronoi model); ring 1 = "
+                "homeostatic boundary ring\n"
                 "# half-edges 2e, 2e+1 are twins; face -1 on the boundary; T "
                 "total intrinsic tension, Tp passive, active = T - Tp\n"
                 "# numbers %%.17g, C locale; reading rebuilds edge ids "
@@ -78,9 +80,9 @@ static int write_body(FILE *fp, const tdv_mesh *m, const tdv_fields *f,
   ok &= fprintf(fp, "faces %d\n", (int)m->nf) > 0;
   for (i = 0; i < m->nf && ok; ++i) {
     const tdv_idx h = m->face_he[i], g = m->he_next[h];
-    ok &= fprintf(fp, "%d %d %d %d %.17g %.17g\n", (int)i, (int)m->he_orig[h],
+    ok &= fprintf(fp, "%d %d %d %d %.17g %.17g %d\n", (int)i, (int)m->he_orig[h],
                   (int)m->he_orig[g], (int)m->he_orig[m->he_next[g]],
-                  cc[2 * i], cc[2 * i + 1]) > 0;
+                  cc[2 * i], cc[2 * i + 1], ring && ring[i] ? 1 : 0) > 0;
   }
   ok &= fprintf(fp, "half-edges %d\n", (int)(2 * m->ne)) > 0;
   for (i = 0; i < 2 * m->ne && ok; ++i)
@@ -91,8 +93,8 @@ static int write_body(FILE *fp, const tdv_mesh *m, const tdv_fields *f,
 }
 
 tdv_status tdv_mesh_io_write(FILE *fp, const tdv_mesh *m, const tdv_fields *f,
-                             const double *cc, const char *revision,
-                             tdv_err *err) {
+                             const double *cc, const unsigned char *ring,
+                             const char *revision, tdv_err *err) {
   double *cx, *cy;
   unsigned char *is_cell;
   tdv_status st;
@@ -111,7 +113,7 @@ tdv_status tdv_mesh_io_write(FILE *fp, const tdv_mesh *m, const tdv_fields *f,
   } else {
     tdv_voronoi_cells(m, cc, NULL, cx, cy, NULL, NULL, is_cell);
     st = check_finite(m, f, cc, cx, cy, err);
-    if (st == TDV_OK && !write_body(fp, m, f, cc, cx, cy, is_cell, revision))
+    if (st == TDV_OK && !write_body(fp, m, f, cc, ring, cx, cy, is_cell, revision))
       st = TDV_FAIL(err, TDV_EIO, "mesh_io: write failed");
   }
   free(cx);
@@ -122,6 +124,7 @@ tdv_status tdv_mesh_io_write(FILE *fp, const tdv_mesh *m, const tdv_fields *f,
 
 tdv_status tdv_mesh_io_write_path(const char *path, const tdv_mesh *m,
                                   const tdv_fields *f, const double *cc,
+                                  const unsigned char *ring,
                                   const char *revision, tdv_err *err) {
   FILE *fp;
   tdv_status st;
@@ -130,7 +133,7 @@ tdv_status tdv_mesh_io_write_path(const char *path, const tdv_mesh *m,
   if (!fp)
     return TDV_FAIL(err, TDV_EIO, "mesh_io %s: cannot open for writing: %s",
                     path, strerror(errno));
-  st = tdv_mesh_io_write(fp, m, f, cc, revision, err);
+  st = tdv_mesh_io_write(fp, m, f, cc, ring, revision, err);
   if (fclose(fp) != 0 && st == TDV_OK)
     st = TDV_FAIL(err, TDV_EIO, "mesh_io %s: close failed", path);
   return st;
@@ -276,7 +279,7 @@ static tdv_status record(reader *r, int which, tdv_idx id, tdv_idx n,
   return st;
 }
 
-/* First line "# tdv mesh 1", then '#' comment lines; leaves the first
+/* First line "# tdv mesh 2", then '#' comment lines; leaves the first
  * other line in buf. */
 static tdv_status header(reader *r) {
   int got;
@@ -305,6 +308,8 @@ typedef struct mesh_text {
   double *xy;          /* [2 nv] */
   unsigned char *cell; /* [nv] the cell flags */
   tdv_idx *tri;        /* [3 nf] */
+  double *cc;          /* [2 nf] the cell vertices */
+  unsigned char *ring; /* [nf] the ring flags */
   int vline, fline;    /* lines of the two section headers */
 } mesh_text;
 
@@ -332,21 +337,24 @@ static tdv_status read_vertices(reader *r, mesh_text *t) {
 
 static tdv_status read_faces(reader *r, mesh_text *t) {
   int got, k;
-  tdv_idx f;
-  double c;
+  tdv_idx f, ring = 0;
   tdv_status st = next_line(r, &got);
   if (st != TDV_OK) return st;
   if (!got) return perr(r, r->line, "file ends before section 'faces'");
   if ((st = section(r, 1, &t->nf))) return st;
   t->fline = r->line;
   t->tri = tdvi_calloc(3 * (size_t)t->nf, sizeof *t->tri, "mesh_io faces", r->err);
-  if (!t->tri) return TDV_ENOMEM;
+  t->cc = tdvi_calloc(2 * (size_t)t->nf, sizeof *t->cc, "mesh_io cell vertices", r->err);
+  t->ring = tdvi_calloc((size_t)t->nf, 1, "mesh_io ring flags", r->err);
+  if (!t->tri || !t->cc || !t->ring) return TDV_ENOMEM;
   for (f = 0; f < t->nf && st == TDV_OK; ++f) {
-    if ((st = record(r, 1, f, t->nf, 6))) break;
+    if ((st = record(r, 1, f, t->nf, 7))) break;
     for (k = 0; k < 3 && st == TDV_OK; ++k)
       st = parse_idx(r, r->tok[1 + k], 0, (long)t->nv - 1, "vertex", &t->tri[3 * f + k]);
-    if (st == TDV_OK && !(st = parse_num(r, r->tok[4], "ccx", &c)))
-      st = parse_num(r, r->tok[5], "ccy", &c);
+    if (st == TDV_OK) st = parse_num(r, r->tok[4], "ccx", &t->cc[2 * f]);
+    if (st == TDV_OK) st = parse_num(r, r->tok[5], "ccy", &t->cc[2 * f + 1]);
+    if (st == TDV_OK) st = parse_idx(r, r->tok[6], 0, 1, "ring", &ring);
+    t->ring[f] = (unsigned char)ring;
   }
   return st;
 }
@@ -420,15 +428,27 @@ static tdv_status rebuild(reader *r, const mesh_text *t, tdv_mesh **out) {
   return TDV_OK;
 }
 
+void tdv_mesh_io_faces_free(tdv_mesh_io_faces *faces) {
+  if (!faces) return;
+  free(faces->cell_vertices);
+  free(faces->ring);
+  faces->cell_vertices = NULL;
+  faces->ring = NULL;
+}
+
 tdv_status tdv_mesh_io_read(const char *path, tdv_mesh **m, tdv_fields **f,
-                            tdv_err *err) {
+                            tdv_mesh_io_faces *faces, tdv_err *err) {
   reader *r;
-  mesh_text t = {0, 0, NULL, NULL, NULL, 0, 0};
+  mesh_text t = {0, 0, NULL, NULL, NULL, NULL, NULL, 0, 0};
   tdv_status st;
   int got;
   if (!path || !m || !f) return TDV_FAIL(err, TDV_EINVAL, "mesh_io: NULL argument");
   *m = NULL;
   *f = NULL;
+  if (faces) {
+    faces->cell_vertices = NULL;
+    faces->ring = NULL;
+  }
   if (!(r = tdvi_calloc(1, sizeof *r, "mesh_io reader", err))) return TDV_ENOMEM;
   r->path = path;
   r->err = err;
@@ -454,10 +474,18 @@ tdv_status tdv_mesh_io_read(const char *path, tdv_mesh **m, tdv_fields **f,
     *m = NULL;
     *f = NULL;
   }
+  if (st == TDV_OK && faces) {
+    faces->cell_vertices = t.cc;
+    faces->ring = t.ring;
+    t.cc = NULL;
+    t.ring = NULL;
+  }
   fclose(r->fp);
   free(t.xy);
   free(t.cell);
   free(t.tri);
+  free(t.cc);
+  free(t.ring);
   free(r);
   return st;
 }

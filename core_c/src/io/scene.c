@@ -15,6 +15,7 @@
 
 static const char *const initial_kinds[] = {"lattice", "hard_disks", "file", NULL};
 static const char *const laws[] = {"power_cutoff", "power", NULL};
+static const char *const ring_modes[] = {"static", "dynamic", NULL};
 static const char *const predicate_modes[] = {"exact", "naive", NULL};
 static const char *const construction_modes[] = {"double", "exact", NULL};
 
@@ -56,6 +57,9 @@ static const tdv_ini_key keys[] = {
      "saturation coefficient of power_cutoff"},
     {"passive", "rate", TDV_INI_DOUBLE, OFF(passive_rate), 0, 1e4, NULL, 0,
      "decay rate of passive tension and boundary homeostasis, 1/tau"},
+    {"passive", "ring", TDV_INI_CHOICE, OFF(ring), 0, 0, ring_modes, 0,
+     "homeostatic boundary ring: static (faces touching the boundary at t = 0, "
+     "by id; the reference's) | dynamic (recomputed every step)"},
     {"t1", "threshold", TDV_INI_DOUBLE, OFF(t1_threshold), 0, 10, NULL, 0,
      "0: exact in-circle criterion; > 0: flip when signed interface length <= value"},
     {"t1", "refractory", TDV_INI_INT, OFF(t1_refractory), 0, 1e9, NULL, 0,
@@ -101,6 +105,7 @@ tdv_scene tdv_scene_default(void) {
   sc.n = 4;
   sc.cutoff = 0.3;
   sc.passive_rate = 6;
+  sc.ring = TDV_RING_STATIC;
   sc.t1_threshold = 0;
   sc.t1_refractory = 0;
   sc.relax = 400; /* e^-2 per step at dt = 0.005 (reference §2.3) */
