@@ -40,9 +40,11 @@ tdv_status tdv_t1_incircle(const tdv_mesh *m, tdv_idx e, const tdv_geom *geo,
 
 /** Does the kite of interior edge e flip under the criterion?  threshold as
  *  above (>= 0, finite).  *flips = 1 or 0.  Boundary edge, bad threshold,
- *  NULL argument: TDV_EINVAL.  TDV_ERANGE when the signed length needed
- *  (always for threshold > 0; for threshold 0 only when the sign is +1) is
- *  not finite.  O(1). */
+ *  NULL argument: TDV_EINVAL.  TDV_EDEGEN (naming e, *flips untouched) when
+ *  a face of the kite is flat or clockwise by geo->orient2d: it has no
+ *  circumcircle, so the kite is not judged.  TDV_ERANGE when the signed
+ *  length needed (always for threshold > 0; for threshold 0 only when the
+ *  sign is +1) is not finite.  O(1). */
 tdv_status tdv_t1_decide(const tdv_mesh *m, tdv_idx e, const tdv_geom *geo,
                          double threshold, int *flips, tdv_err *err);
 
@@ -78,9 +80,9 @@ typedef struct tdv_t1_report {
 } tdv_t1_report;
 
 /** Scratch memory of tdv_t1_stage for meshes of ne edges (per-edge flags
- *  and the candidate heap), allocated once so a run's stages do not
- *  allocate: the heap grows only when a stage has more candidates than any
- *  before.  NULL on failure. */
+ *  and the candidate heap, which holds each edge at most once and so is
+ *  sized here for all ne), allocated once: a stage given a workspace never
+ *  allocates.  NULL on failure: TDV_EINVAL (ne < 1), TDV_ENOMEM. */
 typedef struct tdv_t1_ws tdv_t1_ws;
 tdv_t1_ws *tdv_t1_ws_alloc(tdv_idx ne, tdv_err *err);
 
@@ -105,10 +107,13 @@ void tdv_t1_ws_free(tdv_t1_ws *ws);
  *  flipped_cap ids (rep->flips counts all); rep may be NULL.  Other codes:
  *  TDV_EINVAL (bad options, NULL mesh/geometry/options, refractory > 0
  *  without last_flip, fields not sized 2 * ne, flipped NULL with cap > 0),
- *  TDV_ERANGE (a non-finite length or handover, naming the edge),
- *  TDV_ENOMEM; the mesh is valid after every failure, with the flips done
- *  so far applied.  ws: a workspace for m->ne edges (TDV_EINVAL when sized
- *  for another mesh), or NULL to allocate one for this call.  Cost: one
+ *  TDV_EDEGEN (a kite with a flat or clockwise face met while judging,
+ *  tdv_t1_decide), TDV_ERANGE (a non-finite length or handover, naming the
+ *  edge), TDV_ENOMEM (only when ws is NULL); the mesh is valid after every
+ *  failure, with the flips done so far applied (a flip the mesh refuses,
+ *  TDV_ETOPO or TDV_EDEGEN from tdv_mesh_flip, is not a failure: it is
+ *  counted in rep->refused).  ws: a workspace for m->ne edges (TDV_EINVAL
+ *  when sized for another mesh), or NULL to allocate one for this call.  Cost: one
  *  O(ne) scan, then O(log k + valence) per flip for k pending candidates. */
 tdv_status tdv_t1_stage(tdv_mesh *m, tdv_fields *f, const tdv_geom *geo,
                         const tdv_t1_opts *opt, int64_t step,

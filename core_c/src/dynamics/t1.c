@@ -3,8 +3,9 @@
  * handover onto the new edge, and the T1 stage of a step.
  * PAPER: eq:Delaunay, app:passive_tension; reference_code.md §4.
  *
- * Owns the order in which kites flip (a binary heap keyed by the signed
- * interface length) and the handover rule.  Does NOT perform the flip
+ * Owns the order in which kites flip (an indexed binary heap keyed by the
+ * signed interface length, sized once with the workspace) and the handover
+ * rule.  Does NOT perform the flip
  * (tdv_mesh_flip does, and refuses what it cannot do), relax the new edge
  * (tension.c), or compute circumcentres (voronoi.c).
  */
@@ -25,9 +26,6 @@
  * pass from a triangulation with n vertices needs O(n^2) flips in the worst
  * case but a few per edge in practice; the cap only has to stop a cycle. */
 #define T1_DEFAULT_FLIPS_PER_EDGE 10
-
-/* Initial heap capacity; it doubles when full. */
-#define T1_HEAP_MIN 64
 
 /* ---- one kite ----------------------------------------------------------- */
 
@@ -183,10 +181,10 @@ tdv_t1_opts tdv_t1_opts_default(void) {
   return o;
 }
 
-/* ---- the stage: a min-heap of candidates -------------------------------- */
+/* ---- the stage: an indexed min-heap of candidates ----------------------- */
 
 typedef struct cand {
-  double ell; /* signed interface length when pushed */
+  double ell; /* signed interface length */
   tdv_idx e;
 } cand;
 
@@ -195,40 +193,59 @@ static int cand_before(cand x, cand y) {
   return x.ell < y.ell || (x.ell == y.ell && x.e < y.e);
 }
 
+/* Each edge is in the heap at most once, with its current key (pos[e] its
+ * slot, TDV_NONE when absent), so ne slots always suffice: the heap is
+ * sized once, with the workspace, and a stage never allocates. */
 typedef struct heap {
-  cand *a;
-  size_t n, cap;
+  cand *a;      /* [ne]; a[0] the first candidate */
+  tdv_idx *pos; /* [ne] */
+  tdv_idx n;
 } heap;
 
-static tdv_status heap_push(heap *h, cand c, tdv_err *err) {
-  size_t i;
-  if (h->n == h->cap) {
-    size_t cap = h->cap ? 2 * h->cap : T1_HEAP_MIN;
-    cand *a = realloc(h->a, cap * sizeof *a);
-    if (!a)
-      return TDV_FAIL(err, TDV_ENOMEM, "t1: candidate heap of %zu entries",
-                      cap);
-    h->a = a;
-    h->cap = cap;
-  }
-  for (i = h->n++; i > 0 && cand_before(c, h->a[(i - 1) / 2]); i = (i - 1) / 2)
-    h->a[i] = h->a[(i - 1) / 2];
+static void heap_place(heap *h, tdv_idx i, cand c) {
   h->a[i] = c;
-  return TDV_OK;
+  h->pos[c.e] = i;
+}
+
+/* Move the entry c, destined for slot i, up or down to its place. */
+static void heap_sift(heap *h, tdv_idx i, cand c) {
+  while (i > 0 && cand_before(c, h->a[(i - 1) / 2])) {
+    heap_place(h, i, h->a[(i - 1) / 2]);
+    i = (i - 1) / 2;
+  }
+  for (;;) {
+    tdv_idx k = 2 * i + 1;
+    if (k >= h->n) break;
+    if (k + 1 < h->n && cand_before(h->a[k + 1], h->a[k])) k++;
+    if (!cand_before(h->a[k], c)) break;
+    heap_place(h, i, h->a[k]);
+    i = k;
+  }
+  heap_place(h, i, c);
+}
+
+/* Insert e with key ell, or give it the new key. */
+static void heap_set(heap *h, tdv_idx e, double ell) {
+  const cand c = {ell, e};
+  if (h->pos[e] == TDV_NONE) {
+    h->pos[e] = h->n;
+    h->a[h->n++] = c;
+  }
+  heap_sift(h, h->pos[e], c);
+}
+
+static void heap_remove(heap *h, tdv_idx e) {
+  const tdv_idx i = h->pos[e];
+  cand last;
+  if (i == TDV_NONE) return;
+  h->pos[e] = TDV_NONE;
+  last = h->a[--h->n];
+  if (i < h->n) heap_sift(h, i, last);
 }
 
 static cand heap_pop(heap *h) {
-  cand top = h->a[0], last = h->a[--h->n];
-  size_t i = 0;
-  for (;;) {
-    size_t c = 2 * i + 1;
-    if (c >= h->n) break;
-    if (c + 1 < h->n && cand_before(h->a[c + 1], h->a[c])) c++;
-    if (!cand_before(h->a[c], last)) break;
-    h->a[i] = h->a[c];
-    i = c;
-  }
-  if (h->n > 0) h->a[i] = last;
+  const cand top = h->a[0];
+  heap_remove(h, top.e);
   return top;
 }
 
@@ -248,10 +265,15 @@ tdv_t1_ws *tdv_t1_ws_alloc(tdv_idx ne, tdv_err *err) {
   if (!ws) return NULL;
   ws->ne = ne;
   ws->refused = tdvi_calloc((size_t)ne, 1, "t1: refused flags", err);
-  if (!ws->refused) {
-    free(ws);
+  ws->h.a = ws->refused ? tdvi_calloc((size_t)ne, sizeof *ws->h.a, "t1: candidate heap", err)
+                        : NULL;
+  ws->h.pos = ws->h.a ? tdvi_calloc((size_t)ne, sizeof *ws->h.pos, "t1: heap slots", err)
+                      : NULL;
+  if (!ws->h.pos) {
+    tdv_t1_ws_free(ws);
     return NULL;
   }
+  for (tdv_idx e = 0; e < ne; e++) ws->h.pos[e] = TDV_NONE;
   return ws;
 }
 
@@ -259,6 +281,7 @@ void tdv_t1_ws_free(tdv_t1_ws *ws) {
   if (!ws) return;
   free(ws->refused);
   free(ws->h.a);
+  free(ws->h.pos);
   free(ws);
 }
 
@@ -286,31 +309,23 @@ static int is_refractory(const stage *s, tdv_idx e) {
   return (uint64_t)s->step - (uint64_t)last <= (uint64_t)s->refractory;
 }
 
-/* Test edge e; when it is a candidate now, push it with its current key. */
+/* Test edge e: in the heap with its current key when it is a candidate
+ * now, out of it otherwise. */
 static tdv_status consider(stage *s, tdv_idx e, tdv_err *err) {
   int flips;
   double ell = 0.0;
   tdv_status st;
-  if (!tdv_mesh_edge_interior(s->m, e) || s->refused[e] || is_refractory(s, e))
+  if (!tdv_mesh_edge_interior(s->m, e) || s->refused[e] || is_refractory(s, e)) {
+    heap_remove(s->h, e);
     return TDV_OK;
+  }
   st = judge(s->m, e, s->geo, s->threshold, &flips, &ell, err);
-  if (st != TDV_OK || !flips) return st;
-  return heap_push(s->h, (cand){ell, e}, err);
-}
-
-/* A popped entry is acted on only if e is still a candidate with exactly
- * that key.  Every edge whose kite changed was re-considered and pushed
- * with its new key, so an entry whose key differs is stale, and the heap's
- * top among current entries is the true most negative candidate. */
-static tdv_status still_current(stage *s, cand c, int *current, tdv_err *err) {
-  int flips;
-  double ell = c.ell;
-  tdv_status st;
-  *current = 0;
-  if (s->refused[c.e] || is_refractory(s, c.e)) return TDV_OK;
-  st = judge(s->m, c.e, s->geo, s->threshold, &flips, &ell, err);
-  *current = st == TDV_OK && flips && ell == c.ell;
-  return st;
+  if (st != TDV_OK) return st;
+  if (flips)
+    heap_set(s->h, e, ell);
+  else
+    heap_remove(s->h, e);
+  return TDV_OK;
 }
 
 /* After the flip of e only the faces of e changed, so only e and the four
@@ -418,16 +433,14 @@ tdv_status tdv_t1_stage(tdv_mesh *m, tdv_fields *f, const tdv_geom *geo,
   s.step = step;
   s.last_flip = last_flip;
   s.h = &ws->h;
-  s.h->n = 0;
+  /* A stage that failed may have left candidates behind. */
+  while (s.h->n > 0) s.h->pos[s.h->a[--s.h->n].e] = TDV_NONE;
   s.refused = ws->refused;
   memset(s.refused, 0, (size_t)m->ne);
   /* One scan in ascending id seeds the heap; the heap fixes the order. */
   for (tdv_idx e = 0; e < m->ne && st == TDV_OK; e++) st = consider(&s, e, err);
   while (st == TDV_OK && s.h->n > 0) {
-    cand c = heap_pop(s.h);
-    int current;
-    st = still_current(&s, c, &current, err);
-    if (st != TDV_OK || !current) continue;
+    const cand c = heap_pop(s.h);
     if (r.flips == cap) {
       st = cycle_error(&s, cap, r.flips, err);
       break;
