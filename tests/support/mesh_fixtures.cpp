@@ -67,6 +67,12 @@ tdv_geom exact_geom() {
   return g;
 }
 
+tdv_geom naive_geom() {
+  tdv_geom g;
+  tdv_geom_cgal(&g, TDV_PREDICATES_NAIVE, TDV_CONSTRUCTIONS_DOUBLE);
+  return g;
+}
+
 bool same_mesh(const tdv_mesh *a, const tdv_mesh *b) {
   size_t nv = (size_t)a->nv, nhe = 2 * (size_t)a->ne, nf = (size_t)a->nf;
   return a->nv == b->nv && a->ne == b->ne && a->nf == b->nf &&

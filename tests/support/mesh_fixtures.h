@@ -8,13 +8,13 @@
 #ifndef TDVT_MESH_FIXTURES_H
 #define TDVT_MESH_FIXTURES_H
 
-#include <memory>
 #include <vector>
 
 extern "C" {
 #include "tdv/tdv_geom.h"
 #include "tdv/tdv_mesh.h"
 }
+#include "owners.h"
 
 namespace tdvt {
 
@@ -43,12 +43,6 @@ tri_list kite(const double a[2], const double b[2], const double c[2],
  *  centre, vertices 1..6 at angles (k - 1) pi / 3; six faces (0, k, k+1). */
 tri_list hexagon(double r);
 
-/** Deleter and owning pointer for tdv_mesh. */
-struct mesh_free {
-  void operator()(tdv_mesh *m) const { tdv_mesh_free(m); }
-};
-using mesh_ptr = std::unique_ptr<tdv_mesh, mesh_free>;
-
 /** tdv_mesh_alloc of the list; NULL (with err) when the build refuses it. */
 mesh_ptr build(const tri_list &t, tdv_err *err = nullptr);
 
@@ -57,6 +51,9 @@ bool same_mesh(const tdv_mesh *a, const tdv_mesh *b);
 
 /** The exact geometry table: exact predicates, exact constructions. */
 tdv_geom exact_geom();
+
+/** The plain-double table: naive predicates, double constructions. */
+tdv_geom naive_geom();
 
 /** The homeostatic boundary ring of m's current topology
  *  (tdv_tension_ring): [nf], 1 for a face touching the boundary. */

@@ -2,37 +2,77 @@
 // fail in turn (tdv_test_fail_alloc); each call must then report TDV_ENOMEM,
 // return nothing and free what it had (the sanitizer build's leak checker
 // sees a leak as a failure), and succeed once the failure comes too late.
+// The allocations a call makes are counted first (tdv_test_fault_pending),
+// so every one of them is failed once: none is absorbed or bypasses the
+// fault point.
 #include <catch2/catch.hpp>
 
 #include <functional>
 #include <string>
+#include <vector>
 
 extern "C" {
+#include <gsl/gsl_errno.h>
+
 #include "tdv/tdv_flatten.h"
+#include "tdv/tdv_kite.h"
+#include "tdv/tdv_meanfield.h"
 #include "tdv/tdv_measure.h"
+#include "tdv/tdv_mesh_io.h"
 #include "tdv/tdv_scene.h"
 #include "tdv/tdv_sim.h"
 #include "tdv/tdv_status.h"
+#include "tdv/tdv_t1.h"
 }
 #include "mesh_fixtures.h"
+#include "owners.h"
 
 namespace {
 
-// Calls make(err) with the n-th allocation failing, n = 1, 2, ... until it
-// succeeds; returns how many allocations it makes.
+// More fault points than any call here passes.
+const long kUnarmed = 1000000000L;
+
+// The allocations make(err) makes when none fails (it must succeed).
+int count_allocations(const std::function<bool(tdv_err *)> &make) {
+  tdv_err err{};
+  tdv_test_fail_alloc(kUnarmed);
+  const bool ok = make(&err);
+  const long left = tdv_test_fault_pending(TDV_ENOMEM);
+  tdv_test_fail_alloc(0);
+  INFO(err.msg);
+  REQUIRE(ok);
+  return static_cast<int>(kUnarmed - left);
+}
+
+// Calls make(err) with the n-th allocation failing, for every allocation
+// it makes, then with none failing; returns how many allocations it makes.
 int exhaust(const std::function<bool(tdv_err *)> &make) {
-  for (int n = 1; n < 1000; n++) {
+  const int count = count_allocations(make);
+  for (int n = 1; n <= count; n++) {
     tdv_err err{};
     tdv_test_fail_alloc(n);
-    bool ok = make(&err);
+    const bool ok = make(&err);
     tdv_test_fail_alloc(0);
-    if (ok) return n - 1;
-    INFO("allocation " << n << ": " << err.msg);
+    INFO("allocation " << n << " of " << count << ": " << err.msg);
+    REQUIRE_FALSE(ok);
     REQUIRE(err.code == TDV_ENOMEM);
     REQUIRE(std::string(err.msg).find("out of memory") != std::string::npos);
   }
-  FAIL("never succeeded");
-  return -1;
+  tdv_err err{};
+  INFO(err.msg);
+  REQUIRE(make(&err)); // the same call succeeds again
+  return count;
+}
+
+tdv_scene small_scene(int kind) {
+  tdv_scene sc = tdv_scene_default();
+  sc.seed = 1;
+  sc.initial_kind = kind;
+  sc.nx = 8;
+  sc.ny = 6;
+  tdv_err err{};
+  REQUIRE(tdv_scene_finish(&sc, &err) == TDV_OK);
+  return sc;
 }
 
 } // namespace
@@ -54,18 +94,169 @@ TEST_CASE("every allocation failure is TDV_ENOMEM and leaks nothing", "[unit][oo
           tdv_flatten_ws_free(ws);
           return ws != nullptr;
         }) >= 1);
-
-  // A whole simulation: initial condition, tensions, every workspace.
-  tdv_geom geo = tdvt::exact_geom();
-  tdv_scene sc = tdv_scene_default();
-  sc.seed = 1;
-  sc.nx = 8;
-  sc.ny = 6;
-  tdv_err ferr{};
-  REQUIRE(tdv_scene_finish(&sc, &ferr) == TDV_OK);
   CHECK(exhaust([&](tdv_err *err) {
-          tdv_sim *s = tdv_sim_alloc(&sc, &geo, err);
-          tdv_sim_free(s);
-          return s != nullptr;
-        }) >= 20);
+          tdv_t1_ws *ws = tdv_t1_ws_alloc(69, err);
+          tdv_t1_ws_free(ws);
+          return ws != nullptr;
+        }) == 4); // the workspace, its flags, the heap and its slots
+
+  // A whole simulation: initial condition, tensions, every workspace, the
+  // random number generator (GSL's own allocation).
+  tdv_geom geo = tdvt::exact_geom();
+  for (int kind : {TDV_INITIAL_LATTICE, TDV_INITIAL_HARD_DISKS}) {
+    const tdv_scene sc = small_scene(kind);
+    CHECK(exhaust([&](tdv_err *err) {
+            tdv_sim *s = tdv_sim_alloc(&sc, &geo, err);
+            tdv_sim_free(s);
+            return s != nullptr;
+          }) >= 20);
+  }
+}
+
+TEST_CASE("oom: a T1 stage without a workspace allocates one; with one it allocates nothing",
+          "[unit][oom]") {
+  // A lattice with one edge flipped to the long diagonal of its rhombus
+  // (opposite angles 120 + 120 > 180 degrees): the stage flips it back, and
+  // the test flips it again for the next call (flips allocate nothing).
+  tdv_geom geo = tdvt::exact_geom();
+  tdvt::mesh_ptr m = tdvt::build(tdvt::lattice(5, 5, 1.0));
+  REQUIRE(m);
+  tdv_idx e = 0;
+  while (!tdv_mesh_edge_interior(m.get(), e)) e++;
+  REQUIRE(tdv_mesh_flip(m.get(), e, &geo, nullptr) == TDV_OK);
+  const tdv_t1_opts opt = tdv_t1_opts_default();
+  auto stage = [&](tdv_t1_ws *ws, tdv_err *err) {
+    tdv_t1_report rep{};
+    const bool ok = tdv_t1_stage(m.get(), nullptr, &geo, &opt, 1, nullptr, nullptr, 0, ws, &rep,
+                                 err) == TDV_OK;
+    if (ok) {
+      CHECK(rep.flips == 1);
+      REQUIRE(tdv_mesh_flip(m.get(), e, &geo, nullptr) == TDV_OK);
+    }
+    return ok;
+  };
+  CHECK(exhaust([&](tdv_err *err) { return stage(nullptr, err); }) == 4);
+  tdv_err err{};
+  tdv_t1_ws *ws = tdv_t1_ws_alloc(m->ne, &err);
+  REQUIRE(ws);
+  CHECK(count_allocations([&](tdv_err *x) { return stage(ws, x); }) == 0);
+  tdv_t1_ws_free(ws);
+}
+
+TEST_CASE("oom: the steps of a run allocate nothing in the core", "[unit][oom]") {
+  // tdv_sim_alloc makes every workspace; the steps and the measurements of
+  // rows pass no allocation of the core (the bridge's multigrid handle is
+  // the bridge's: tdvcg.h says when it allocates).
+  tdv_geom geo = tdvt::exact_geom();
+  const tdv_scene sc = small_scene(TDV_INITIAL_LATTICE);
+  tdv_err err{};
+  tdvt::sim_ptr sim(tdv_sim_alloc(&sc, &geo, &err));
+  REQUIRE(sim);
+  int64_t flips = 0;
+  CHECK(count_allocations([&](tdv_err *e) {
+          tdv_sim_row row;
+          for (int k = 0; k < 60; k++) {
+            if (tdv_sim_step(sim.get(), e) != TDV_OK) return false;
+            if (tdv_sim_measure(sim.get(), &row, e) != TDV_OK) return false;
+          }
+          flips = row.t1_total;
+          return true;
+        }) == 0);
+  CHECK(flips > 0); // T1 stages did work
+}
+
+TEST_CASE("oom: reading and writing files, kites", "[unit][oom]") {
+  tdv_geom geo = tdvt::exact_geom();
+  CHECK(exhaust([&](tdv_err *err) {
+          tdv_scene sc = tdv_scene_default();
+          return tdv_scene_load(TDV_SOURCE_DIR "/cases/default.ini", &sc, err) == TDV_OK;
+        }) >= 3);
+
+  // final.mesh: written from a run's state, read back.
+  const tdv_scene sc = small_scene(TDV_INITIAL_LATTICE);
+  tdv_err err{};
+  tdvt::sim_ptr sim(tdv_sim_alloc(&sc, &geo, &err));
+  REQUIRE(sim);
+  tdv_sim_row row;
+  REQUIRE(tdv_sim_measure(sim.get(), &row, &err) == TDV_OK);
+  const std::string path = "/tmp/tdv_test_oom.mesh";
+  CHECK(exhaust([&](tdv_err *e) {
+          return tdv_mesh_io_write_path(path.c_str(), tdv_sim_mesh(sim.get()),
+                                        tdv_sim_fields(sim.get()),
+                                        tdv_sim_cell_vertices(sim.get()), tdv_sim_ring(sim.get()),
+                                        "test", e) == TDV_OK;
+        }) >= 1);
+  CHECK(exhaust([&](tdv_err *e) {
+          tdv_mesh *m = nullptr;
+          tdv_fields *f = nullptr;
+          tdv_mesh_io_faces faces{};
+          const bool ok = tdv_mesh_io_read(path.c_str(), &m, &f, &faces, e) == TDV_OK;
+          tdv_mesh_free(m);
+          tdv_fields_free(f);
+          tdv_mesh_io_faces_free(&faces);
+          return ok;
+        }) >= 10);
+
+  const tdv_geom naive = tdvt::naive_geom();
+  CHECK(exhaust([&](tdv_err *e) {
+          tdv_kite k;
+          tdv_kite_result r;
+          return tdv_kite_load(TDV_SOURCE_DIR "/cases/kites/passive_flip/kite.ini", &geo, &k,
+                               e) == TDV_OK &&
+                 tdv_kite_eval(&k, &geo, &naive, &r, e) == TDV_OK;
+        }) >= 10);
+}
+
+TEST_CASE("oom: the mean-field model, GSL's objects included", "[unit][oom]") {
+  gsl_set_error_handler_off();
+  tdv_meanfield_scene s;
+  tdv_meanfield_scene_default(&s);
+  s.seed = 1;
+  s.duration = 0.5;
+  s.output_dt = 0.1;
+  const tdv_idx n = tdv_meanfield_time_count(&s);
+  std::vector<double> t(n);
+  tdv_meanfield_times(&s, t.data(), n);
+  std::vector<tdv_meanfield_row> rows(n);
+  // The rate's table and Brent solver, the Chebyshev fit of the closure
+  // (three arrays and three series an order), the ODE driver.
+  CHECK(exhaust([&](tdv_err *err) {
+          return tdv_meanfield_ode(&s, t.data(), n, rows.data(), err) == TDV_OK;
+        }) >= 10);
+
+  tdv_meanfield_scene e;
+  tdv_err err{};
+  tdv_meanfield_scene_default(&e);
+  REQUIRE(tdv_meanfield_scene_load(TDV_SOURCE_DIR "/cases/meanfield/ensemble.ini", &e, &err) ==
+          TDV_OK);
+  REQUIRE(tdv_meanfield_scene_set(&e, "ensemble.triangles=200", &err) == TDV_OK);
+  REQUIRE(tdv_meanfield_scene_set(&e, "run.duration=0.2", &err) == TDV_OK);
+  REQUIRE(tdv_meanfield_scene_set(&e, "run.output_dt=0.1", &err) == TDV_OK);
+  REQUIRE(tdv_meanfield_scene_check(&e, &err) == TDV_OK);
+  const tdv_idx ne = tdv_meanfield_time_count(&e);
+  std::vector<double> te(ne);
+  tdv_meanfield_times(&e, te.data(), ne);
+  std::vector<tdv_meanfield_row> erows(ne);
+  CHECK(exhaust([&](tdv_err *x) {
+          return tdv_meanfield_ensemble(&e, te.data(), ne, erows.data(), x) == TDV_OK;
+        }) >= 3); // its arrays, the kite pool, the gsl_rng
+
+  tdv_meanfield_scene iso;
+  tdv_meanfield_scene_default(&iso);
+  REQUIRE(tdv_meanfield_scene_load(TDV_SOURCE_DIR "/cases/meanfield/isogonal.ini", &iso, &err) ==
+          TDV_OK);
+  for (const char *model : {"fokker_planck", "renewal"}) {
+    REQUIRE(tdv_meanfield_scene_set(&iso, (std::string("isogonal.model=") + model).c_str(),
+                                    &err) == TDV_OK);
+    REQUIRE(tdv_meanfield_scene_check(&iso, &err) == TDV_OK);
+    CHECK(exhaust([&](tdv_err *x) {
+            tdv_meanfield_isogonal out;
+            return tdv_meanfield_isogonal_steady(&iso, 0.1, &out, x) == TDV_OK;
+          }) >= 1);
+  }
+
+  CHECK(exhaust([&](tdv_err *x) {
+          double H = 0;
+          return tdv_meanfield_kite_H(1, 0.5, &H, x) == TDV_OK;
+        }) == 1); // the quadrature workspace
 }

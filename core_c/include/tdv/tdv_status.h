@@ -40,7 +40,8 @@ const char *tdv_strerror(tdv_status s);
  *  from now on (n >= 1) of the core's one fault point for code reports that
  *  code as if the real failure had happened there; n = 0 turns it off.  The
  *  injection is one-shot: after it fires, the point behaves normally.
- *  Points: TDV_ENOMEM every allocation of the core; TDV_EGSL each GSL ODE
+ *  Points: TDV_ENOMEM every allocation of the core (GSL's objects
+ *  included); TDV_EGSL each GSL ODE
  *  driver step of tdv_meanfield_ode (the driver failing); TDV_EINTERNAL the
  *  output check of the LTC (tdv_ltc.h); TDV_EBRIDGE every bridge call of
  *  tdv_geom_cgal's table that returns a status (the bridge reporting
@@ -52,5 +53,10 @@ void tdv_test_fail(tdv_status code, long n);
 
 /** tdv_test_fail(TDV_ENOMEM, n). */
 void tdv_test_fail_alloc(long n);
+
+/** Consultations left before the fault armed for code fires (0 when none
+ *  is armed or it has fired): armed with a large n, it tells a test how
+ *  many fault points a call passed, e.g. how many allocations it made. */
+long tdv_test_fault_pending(tdv_status code);
 
 #endif /* TDV_STATUS_H */

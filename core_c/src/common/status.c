@@ -41,13 +41,20 @@ void tdv_test_fail(tdv_status code, long n) {
 
 void tdv_test_fail_alloc(long n) { tdv_test_fail(TDV_ENOMEM, n); }
 
+long tdv_test_fault_pending(tdv_status code) {
+  if ((int)code <= (int)TDV_OK || (int)code >= TDV_STATUS_COUNT) return 0;
+  return fault_countdown[code];
+}
+
 int tdvi_fault(tdv_status code) {
   return fault_countdown[code] > 0 && --fault_countdown[code] == 0;
 }
 
+int tdvi_alloc_fault(void) { return tdvi_fault(TDV_ENOMEM); }
+
 void *tdvi_calloc(size_t n, size_t size, const char *what, tdv_err *err) {
   void *p;
-  if (tdvi_fault(TDV_ENOMEM)) {
+  if (tdvi_alloc_fault()) {
     TDV_FAIL(err, TDV_ENOMEM, "alloc: %s: out of memory (injected)", what);
     return NULL;
   }

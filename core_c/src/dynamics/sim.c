@@ -159,9 +159,9 @@ tdv_sim *tdv_sim_alloc(const tdv_scene *sc, const tdv_geom *geo, tdv_err *err) {
   s->scene = *sc;
   s->geo = geo;
   configure(s);
-  s->rng = gsl_rng_alloc(gsl_rng_mt19937);
+  s->rng = tdvi_alloc_fault() ? NULL : gsl_rng_alloc(gsl_rng_mt19937);
   if (!s->rng) {
-    TDV_FAIL(err, TDV_ENOMEM, "sim: cannot allocate the random number generator");
+    TDV_FAIL(err, TDV_ENOMEM, "sim: out of memory for the random number generator");
     tdv_sim_free(s);
     return NULL;
   }

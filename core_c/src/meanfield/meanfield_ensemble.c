@@ -234,10 +234,10 @@ static tdv_status ensemble_alloc(ensemble *e, const tdv_meanfield_scene *s, tdv_
     ensemble_free(e);
     return TDV_ENOMEM;
   }
-  e->rng = gsl_rng_alloc(gsl_rng_mt19937);
+  e->rng = tdvi_alloc_fault() ? NULL : gsl_rng_alloc(gsl_rng_mt19937);
   if (!e->rng) {
     ensemble_free(e);
-    return TDV_FAIL(err, TDV_ENOMEM, "meanfield: ensemble: gsl_rng");
+    return TDV_FAIL(err, TDV_ENOMEM, "meanfield: ensemble: out of memory for the gsl_rng");
   }
   gsl_rng_set(e->rng, (unsigned long)s->seed);
   return TDV_OK;

@@ -50,9 +50,10 @@ typedef struct iso_grid {
 } iso_grid;
 
 static tdv_status grid_make(iso_grid *g, tdv_err *err) {
-  gsl_integration_glfixed_table *tab = gsl_integration_glfixed_table_alloc(ISO_NODES);
+  gsl_integration_glfixed_table *tab =
+      tdvi_alloc_fault() ? NULL : gsl_integration_glfixed_table_alloc(ISO_NODES);
   size_t i;
-  if (!tab) return TDV_FAIL(err, TDV_ENOMEM, "meanfield: isogonal: quadrature table");
+  if (!tab) return TDV_FAIL(err, TDV_ENOMEM, "meanfield: isogonal: out of memory for a quadrature table");
   for (i = 0; i < ISO_NODES; i++)
     gsl_integration_glfixed_point(0.0, M_PI, i, &g->u[i], &g->w[i], tab);
   gsl_integration_glfixed_table_free(tab);
@@ -111,9 +112,10 @@ static double even_at(const double *p, int j) {
 /* Solve p_m = sum_k G_{m,k} p_{m+k} for p_1..p_M (p_0 = 1).  G[m][k] holds
    the cosine coefficients of e^{-2 m^2 sigma^2}, k = 0..2M. */
 static tdv_status chain_solve(double G[ISO_MODES + 1][2 * ISO_MODES + 1], double *p, tdv_err *err) {
-  gsl_matrix *A = gsl_matrix_calloc(ISO_MODES, ISO_MODES);
-  gsl_vector *b = gsl_vector_calloc(ISO_MODES), *x = gsl_vector_alloc(ISO_MODES);
-  gsl_permutation *perm = gsl_permutation_alloc(ISO_MODES);
+  gsl_matrix *A = tdvi_alloc_fault() ? NULL : gsl_matrix_calloc(ISO_MODES, ISO_MODES);
+  gsl_vector *b = tdvi_alloc_fault() ? NULL : gsl_vector_calloc(ISO_MODES);
+  gsl_vector *x = tdvi_alloc_fault() ? NULL : gsl_vector_alloc(ISO_MODES);
+  gsl_permutation *perm = tdvi_alloc_fault() ? NULL : gsl_permutation_alloc(ISO_MODES);
   int m, k, signum, gs = GSL_ENOMEM;
   if (A && b && x && perm) {
     for (m = 1; m <= ISO_MODES; m++) {
@@ -140,17 +142,18 @@ static tdv_status chain_solve(double G[ISO_MODES + 1][2 * ISO_MODES + 1], double
   gsl_permutation_free(perm);
   if (gs != GSL_SUCCESS)
     return TDV_FAIL(err, gs == GSL_ENOMEM ? TDV_ENOMEM : TDV_EGSL,
-                    "meanfield: isogonal: renewal chain: %s", gsl_strerror(gs));
+                    "meanfield: isogonal: renewal chain: %s", gs == GSL_ENOMEM ? "out of memory" : gsl_strerror(gs));
   return TDV_OK;
 }
 
 /* Mean cycle length at each node: tau~ <log((q_T1(psi) + q_t1_1 U c) / q0)>_psi. */
 static tdv_status cycle_lengths(const tdv_meanfield_scene *s, double U, const iso_grid *g,
                                 double *tau_c, tdv_err *err) {
-  gsl_integration_glfixed_table *tab = gsl_integration_glfixed_table_alloc(ISO_PSI_NODES);
+  gsl_integration_glfixed_table *tab =
+      tdvi_alloc_fault() ? NULL : gsl_integration_glfixed_table_alloc(ISO_PSI_NODES);
   double b[ISO_PSI_NODES], w[ISO_PSI_NODES];
   size_t i, j;
-  if (!tab) return TDV_FAIL(err, TDV_ENOMEM, "meanfield: isogonal: quadrature table");
+  if (!tab) return TDV_FAIL(err, TDV_ENOMEM, "meanfield: isogonal: out of memory for a quadrature table");
   for (j = 0; j < ISO_PSI_NODES; j++) {
     double psi;
     gsl_integration_glfixed_point(0.0, M_PI, j, &psi, &w[j], tab);

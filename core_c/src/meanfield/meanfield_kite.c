@@ -91,8 +91,8 @@ tdv_status tdv_meanfield_kite_H(int kite, double N, double *H, tdv_err *err) {
     *H = h_exact(0.0);
     return TDV_OK;
   }
-  w = gsl_integration_workspace_alloc(KITE_H_LIMIT);
-  if (!w) return TDV_FAIL(err, TDV_ENOMEM, "meanfield: quadrature workspace");
+  w = tdvi_alloc_fault() ? NULL : gsl_integration_workspace_alloc(KITE_H_LIMIT);
+  if (!w) return TDV_FAIL(err, TDV_ENOMEM, "meanfield: out of memory for a quadrature workspace");
   F.function = h_exact_fn;
   F.params = NULL;
   gs = gsl_integration_qag(&F, 0.0, N, 0.0, KITE_H_EPSREL, KITE_H_LIMIT, GSL_INTEG_GAUSS21, w, &val,

@@ -196,29 +196,35 @@ static void fit_release(closure_fit *f) {
   f->lam = NULL;
 }
 
-/* Series of one order; 1 when all three pass the max-norm check, 0 when
- * not (or on a GSL failure: the direct closure is then used), -1 when the
- * direct closure itself failed (c->err holds why). */
-static int fit_try(ode_ctx *c, size_t order) {
+/* Series of one order: *passed = 1 when all three pass the max-norm
+ * check, 0 when not (or on a GSL failure: the direct closure is then
+ * used).  A failed allocation or a failure of the direct closure itself is
+ * returned (c->err holds why). */
+static tdv_status fit_try(ode_ctx *c, size_t order, int *passed) {
   closure_fit *f = &c->fit;
   double err[FN_COUNT] = {0}, top[FN_COUNT] = {0};
   cheb_arg args[FN_COUNT];
   gsl_function F;
   size_t k;
   int j;
+  *passed = 0;
   f->cap = order + 1 + CHEB_CHECKS;
   f->nval = 0;
-  f->lam = malloc(f->cap * sizeof *f->lam);
-  for (j = 0; j < FN_COUNT; j++) f->val[j] = malloc(f->cap * sizeof(double));
-  for (j = 0; j < FN_COUNT; j++) f->cs[j] = gsl_cheb_alloc(order);
-  for (j = 0; j < FN_COUNT; j++)
-    if (!f->cs[j] || !f->val[j] || !f->lam) return 0;
+  if (!(f->lam = tdvi_calloc(f->cap, sizeof *f->lam, "meanfield: closure fit", c->err)))
+    return TDV_ENOMEM;
+  for (j = 0; j < FN_COUNT; j++) {
+    if (!(f->val[j] = tdvi_calloc(f->cap, sizeof(double), "meanfield: closure fit", c->err)))
+      return TDV_ENOMEM;
+    if (!(f->cs[j] = tdvi_alloc_fault() ? NULL : gsl_cheb_alloc(order)))
+      return TDV_FAIL(c->err, TDV_ENOMEM,
+                      "meanfield: out of memory for a Chebyshev series of order %zu", order);
+  }
   F.function = cheb_fn;
   for (j = 0; j < FN_COUNT; j++) {
     args[j].c = c;
     args[j].fn = j;
     F.params = &args[j];
-    if (gsl_cheb_init(f->cs[j], &F, f->a, f->b) != GSL_SUCCESS || c->st != TDV_OK) return 0;
+    if (gsl_cheb_init(f->cs[j], &F, f->a, f->b) != GSL_SUCCESS || c->st != TDV_OK) return TDV_OK;
   }
   for (k = 0; k < f->nval; k++)
     for (j = 0; j < FN_COUNT; j++) top[j] = fmax(top[j], fabs(f->val[j][k]));
@@ -226,7 +232,8 @@ static int fit_try(ode_ctx *c, size_t order) {
     double v[FN_COUNT];
     /* between Chebyshev nodes: irrational fractions of the range */
     const double x = f->a + (f->b - f->a) * fmod((k + 0.5) * M_SQRT2 / CHEB_CHECKS, 1.0);
-    if (closure_direct(c, x, v) != TDV_OK) return -1;
+    tdv_status st = closure_direct(c, x, v);
+    if (st != TDV_OK) return st;
     for (j = 0; j < FN_COUNT; j++) {
       err[j] = fmax(err[j], fabs(gsl_cheb_eval(f->cs[j], x) - v[j]));
       top[j] = fmax(top[j], fabs(v[j]));
@@ -236,12 +243,13 @@ static int fit_try(ode_ctx *c, size_t order) {
     /* drop the tail whose coefficients sum below a tenth of the budget
        left by the measured error: |T_k| <= 1 on the range */
     double tail = 0.0, budget = CHEB_TOL * top[j] - err[j];
-    if (!(budget > 0.0)) return 0;
+    if (!(budget > 0.0)) return TDV_OK;
     for (k = order; k > 0 && tail + fabs(f->cs[j]->c[k]) <= 0.1 * budget; k--)
       tail += fabs(f->cs[j]->c[k]);
     f->used[j] = k;
   }
-  return 1;
+  *passed = 1;
+  return TDV_OK;
 }
 
 /* Fit the series over [min, max] of lambda0 and the fixed point, widened
@@ -259,14 +267,15 @@ static tdv_status fit_build(ode_ctx *c, double lambda0) {
   f->a = fmax(lo - pad, -TDVI_MF_LAMBDA_MAX);
   f->b = fmin(hi + pad, TDVI_MF_LAMBDA_MAX);
   for (order = CHEB_MIN_ORDER; order <= CHEB_MAX_ORDER; order *= 2) {
-    int ok = fit_try(c, order);
-    if (ok < 0) {
+    int passed;
+    st = fit_try(c, order, &passed);
+    if (st != TDV_OK) {
       fit_release(f);
-      return c->err ? c->err->code : TDV_EGSL;
+      return st;
     }
     free(f->lam);
     f->lam = NULL;
-    if (ok) return TDV_OK;
+    if (passed) return TDV_OK;
     fit_release(f);
   }
   return TDV_OK;
@@ -413,11 +422,13 @@ tdv_status tdv_meanfield_ode(const tdv_meanfield_scene *s, const double *t, tdv_
   sys.jacobian = NULL;
   sys.dimension = 5;
   sys.params = &c;
-  d = gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, ODE_H0, ODE_EPS, ODE_EPS);
+  d = tdvi_alloc_fault()
+          ? NULL
+          : gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, ODE_H0, ODE_EPS, ODE_EPS);
   if (!d) {
     fit_release(&c.fit);
     tdv_meanfield_rate_free(c.rate);
-    return TDV_FAIL(err, TDV_ENOMEM, "meanfield: ode driver");
+    return TDV_FAIL(err, TDV_ENOMEM, "meanfield: out of memory for the ode driver");
   }
   gsl_odeiv2_driver_set_nmax(d, ODE_MAX_STEPS);
   st = integrate(&c, d, t, n, y, rows);

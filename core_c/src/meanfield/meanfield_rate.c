@@ -89,10 +89,11 @@ tdv_meanfield_rate *tdv_meanfield_rate_alloc(double q0, int threshold, int flux,
   }
   r = tdvi_calloc(1, sizeof *r, "meanfield rate", err);
   if (!r) return NULL;
-  tab = gsl_integration_glfixed_table_alloc(RATE_NODES);
+  tab = tdvi_alloc_fault() ? NULL : gsl_integration_glfixed_table_alloc(RATE_NODES);
   if (!tab) {
     free(r);
-    TDV_FAIL(err, TDV_ENOMEM, "meanfield: Gauss-Legendre table of %d nodes", RATE_NODES);
+    TDV_FAIL(err, TDV_ENOMEM, "meanfield: out of memory for a Gauss-Legendre table of %d nodes",
+             RATE_NODES);
     return NULL;
   }
   r->q0 = q0;
@@ -249,8 +250,8 @@ static tdv_status root_lambda(root_ctx *ctx, double *root) {
     *root = flo == 0.0 ? lo : hi;
     return TDV_OK;
   }
-  s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-  if (!s) return TDV_FAIL(ctx->err, TDV_ENOMEM, "meanfield: Brent solver");
+  s = tdvi_alloc_fault() ? NULL : gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+  if (!s) return TDV_FAIL(ctx->err, TDV_ENOMEM, "meanfield: out of memory for the Brent solver");
   F.function = root_fn;
   F.params = ctx;
   gs = gsl_root_fsolver_set(s, &F, lo, hi);
