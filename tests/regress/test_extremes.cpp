@@ -967,7 +967,7 @@ TEST_CASE("`tdv run`: a flattening that inverts a triangle exits 1 naming step, 
   CHECK(r.status == 1);
   CHECK(r.err.find("step 1 flatten: face " + std::to_string(bad) + " ") != std::string::npos);
   CHECK(r.err.find("inverted or flat") != std::string::npos);
-  CHECK(r.err.find("last good state written") != std::string::npos);
+  CHECK(r.err.find("last good state (step 0) written") != std::string::npos);
   // The last good state is the start, bit for bit (positions, tensions).
   tdv_mesh *m0 = nullptr, *m1 = nullptr;
   tdv_fields *f0 = nullptr, *f1 = nullptr;

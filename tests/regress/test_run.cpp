@@ -4,6 +4,7 @@
 // The binary is the one built with the tests (TDV_BINARY).
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +16,7 @@
 
 extern "C" {
 #include "tdv/tdv_ltc.h"
+#include "tdv/tdv_mesh_io.h"
 #include "tdv/tdv_scene.h"
 #include "tdv/tdv_sim.h"
 }
@@ -62,9 +64,7 @@ std::map<std::string, std::vector<double>> read_series(const std::string &path) 
   return cols;
 }
 
-struct sim_free {
-  void operator()(tdv_sim *s) const { tdv_sim_free(s); }
-};
+using tdvt::sim_ptr;
 
 tdv_scene small_scene(int kind) {
   tdv_scene sc = tdv_scene_default();
@@ -107,7 +107,7 @@ TEST_CASE("with threshold 0 no interior edge violates Delaunay after any T1 stag
   for (int kind : {TDV_INITIAL_LATTICE, TDV_INITIAL_HARD_DISKS}) {
     tdv_scene sc = small_scene(kind);
     tdv_err err{};
-    std::unique_ptr<tdv_sim, sim_free> sim(tdv_sim_alloc(&sc, &geo, &err));
+    sim_ptr sim(tdv_sim_alloc(&sc, &geo, &err));
     REQUIRE(sim);
     tdv_sim_row row;
     REQUIRE(tdv_sim_measure(sim.get(), &row, &err) == TDV_OK);
@@ -136,7 +136,7 @@ TEST_CASE("the static boundary ring keeps its t = 0 faces; the dynamic one follo
     tdv_scene sc = small_scene(TDV_INITIAL_LATTICE);
     sc.ring = mode;
     tdv_err err{};
-    std::unique_ptr<tdv_sim, sim_free> sim(tdv_sim_alloc(&sc, &geo, &err));
+    sim_ptr sim(tdv_sim_alloc(&sc, &geo, &err));
     REQUIRE(sim);
     const tdv_mesh *m = tdv_sim_mesh(sim.get());
     const std::vector<unsigned char> ring0 = tdvt::ring_of(m);
@@ -168,7 +168,7 @@ TEST_CASE("an unperturbed, unsheared lattice is a fixed point", "[regress][run]"
   sc.noise = 0;
   sc.shear = 0;
   tdv_err err{};
-  std::unique_ptr<tdv_sim, sim_free> sim(tdv_sim_alloc(&sc, &geo, &err));
+  sim_ptr sim(tdv_sim_alloc(&sc, &geo, &err));
   REQUIRE(sim);
   tdv_sim_row row;
   for (int k = 0; k < 200; k++) REQUIRE(tdv_sim_step(sim.get(), &err) == TDV_OK);
@@ -216,14 +216,159 @@ TEST_CASE("a failing step exits 1 naming the step and keeps the last good state"
   run_result r = run_tdv("run " + scene + " --out " + out, "fail");
   CHECK(r.status == 1);
   CHECK(r.err.find("step 1 flatten") != std::string::npos);
+  CHECK(r.err.find("last good state (step 0) written to " + out + "/final.mesh") !=
+        std::string::npos);
+  // ... and how to keep it as a mesh-level regression case.
+  CHECK(r.err.find("cp " + out + "/final.mesh CASE/ && tdv case CASE") != std::string::npos);
   std::string mesh = slurp(out + "/final.mesh");
   REQUIRE(mesh.rfind("# tdv mesh", 0) == 0);
 
-  // The last good state is a valid start: kind = file continues from it.
+  // The last good state is a valid start: kind = file continues from it,
+  // and a step failing there is a failed run too (exit 1, not bad input).
   std::string cont = write_scene("cont", "duration = 0.05",
                                  "kind = file\nfile = " + out + "/final.mesh");
   r = run_tdv("run " + cont + " --out " + scratch("cont_out"), "cont");
   CHECK(r.status == 0);
+  r = run_tdv("run " + cont + " --set flatten.max_iter=1 --set flatten.gtol=1e-15 --out " +
+                  scratch("cont_fail"),
+              "cont_fail");
+  CHECK(r.status == 1);
+  CHECK(r.err.find("step 1 flatten") != std::string::npos);
+  CHECK(r.err.find("last good state (step 0) written") != std::string::npos);
+}
+
+namespace {
+
+// The state a run holds: positions, per-half-edge tensions by directed
+// edge (orig, dest), faces as vertex triples from their first half-edge,
+// and the ring flags by face id.  That is what final.mesh keeps: edge ids
+// are not kept (a file's edges are renumbered canonically on reading).
+struct run_state {
+  std::vector<double> x, y;
+  std::map<std::pair<tdv_idx, tdv_idx>, std::pair<double, double>> tension;
+  std::vector<std::array<tdv_idx, 3>> faces;
+  std::vector<unsigned char> ring;
+  bool operator==(const run_state &o) const {
+    return x == o.x && y == o.y && tension == o.tension && faces == o.faces && ring == o.ring;
+  }
+};
+
+run_state state_of(const tdv_mesh *m, const tdv_fields *f, const unsigned char *ring) {
+  run_state st;
+  st.x.assign(m->x, m->x + m->nv);
+  st.y.assign(m->y, m->y + m->nv);
+  for (tdv_idx h = 0; h < 2 * m->ne; h++)
+    st.tension[{m->he_orig[h], tdv_mesh_he_dest(m, h)}] = {f->T[h], f->Tp[h]};
+  for (tdv_idx k = 0; k < m->nf; k++) {
+    const tdv_idx h = m->face_he[k];
+    st.faces.push_back({m->he_orig[h], m->he_orig[m->he_next[h]], m->he_orig[m->he_prev[h]]});
+  }
+  st.ring.assign(ring, ring + m->nf);
+  return st;
+}
+
+run_state state_of(const tdv_sim *sim) {
+  return state_of(tdv_sim_mesh(sim), tdv_sim_fields(sim), tdv_sim_ring(sim));
+}
+
+} // namespace
+
+TEST_CASE("the last good state written after a failed step is the state before that step",
+          "[regress][run]") {
+  // Three Newton solves a step are too few on this sheared patch once its
+  // tensions have grown: some later step fails.  The library runs the same
+  // scene and seed (the same numbers: determinism), keeping a copy of the
+  // state before each step; the program's final.mesh must be the copy of
+  // the step that failed, bit for bit (%.17g), in positions, tensions,
+  // topology and ring, and the library's sim must be restored to it.
+  const std::string scene = write_scene("late_fail", "duration = 2",
+                                        "kind = lattice\nnx = 16\nny = 12\nshear = 0.3",
+                                        "[flatten]\nmax_iter = 3\n");
+  const std::string out = scratch("late_fail_out");
+  std::remove((out + "/final.mesh").c_str());
+  run_result r = run_tdv("run " + scene + " --out " + out, "late_fail");
+  REQUIRE(r.status == 1);
+
+  tdv_scene sc = tdv_scene_default();
+  tdv_err err{};
+  REQUIRE(tdv_scene_load(scene.c_str(), &sc, &err) == TDV_OK);
+  REQUIRE(tdv_scene_finish(&sc, &err) == TDV_OK);
+  tdv_geom geo;
+  tdv_geom_cgal(&geo, TDV_PREDICATES_EXACT, TDV_CONSTRUCTIONS_DOUBLE); // the scene's table
+  sim_ptr sim(tdv_sim_alloc(&sc, &geo, &err));
+  REQUIRE(sim);
+  run_state before;
+  long step = 0, flips = 0;
+  tdv_status st = TDV_OK;
+  while (st == TDV_OK && step < tdv_scene_steps(&sc)) {
+    before = state_of(sim.get());
+    st = tdv_sim_step(sim.get(), &err);
+    if (st == TDV_OK) {
+      tdv_idx n = 0;
+      (void)tdv_sim_last_flips(sim.get(), &n);
+      flips += n;
+      step++;
+    }
+  }
+  REQUIRE(st == TDV_ENOCONV);
+  INFO("step " << step + 1 << " failed after " << flips << " flips");
+  CHECK(step > 10);  // not the first step: flips changed the topology first
+  CHECK(flips > 0);
+  CHECK(r.err.find("step " + std::to_string(step + 1) + " flatten") != std::string::npos);
+  CHECK(r.err.find("last good state (step " + std::to_string(step) + ") written") !=
+        std::string::npos);
+  CHECK(state_of(sim.get()) == before); // the failed step was undone
+
+  tdv_mesh *m = nullptr;
+  tdv_fields *f = nullptr;
+  tdv_mesh_io_faces faces{};
+  REQUIRE(tdv_mesh_io_read((out + "/final.mesh").c_str(), &m, &f, &faces, &err) == TDV_OK);
+  tdvt::mesh_ptr mp(m);
+  tdvt::fields_ptr fp(f);
+  const run_state written = state_of(m, f, faces.ring);
+  tdv_mesh_io_faces_free(&faces);
+  CHECK(written.x == before.x);
+  CHECK(written.y == before.y);
+  CHECK(written.tension == before.tension);
+  CHECK(written.faces == before.faces);
+  CHECK(written.ring == before.ring);
+}
+
+TEST_CASE("a run that fails after reading its mesh file exits 1 and says the state was not written",
+          "[regress][run]") {
+  // A kite (four vertices, no interior one) is a valid mesh file, but a
+  // patch without two cells cannot be measured: the first row fails
+  // (TDV_EDEGEN), once the input was read, so the run failed (exit 1, not
+  // 2), and final.mesh, which needs the same measurement, is not written:
+  // the message says so instead of claiming it was.
+  const double a[2] = {0, 0}, b[2] = {1, 0}, c[2] = {0.5, 0.8}, d[2] = {0.5, -0.7};
+  tdvt::mesh_ptr m = tdvt::build(tdvt::kite(a, b, c, d));
+  REQUIRE(m);
+  tdvt::fields_ptr f(tdv_fields_alloc(2 * m->ne, nullptr));
+  REQUIRE(f);
+  tdv_fields_set_geometric(f.get(), m.get());
+  const double cc[4] = {0.5, 0.1, 0.5, -0.1};
+  const std::string file = scratch("kite.mesh");
+  tdv_err err{};
+  REQUIRE(tdv_mesh_io_write_path(file.c_str(), m.get(), f.get(), cc, nullptr, "test", &err) ==
+          TDV_OK);
+  const std::string scene = write_scene("kite_file", "duration = 0.05", "kind = file\nfile = " + file);
+  const std::string out = scratch("kite_file_out");
+  std::remove((out + "/final.mesh").c_str());
+  run_result r = run_tdv("run " + scene + " --out " + out, "kite_file");
+  CHECK(r.status == 1);
+  CHECK(r.err.find("measure: 0 cells") != std::string::npos);
+  CHECK(r.err.find("the last good state was not written: measure: 0 cells") !=
+        std::string::npos);
+  CHECK(r.err.find("written to") == std::string::npos);
+  CHECK(slurp(out + "/final.mesh").empty());
+
+  // An unreadable mesh file stays bad input.
+  r = run_tdv("run " + write_scene("no_file", "duration = 0.05", "kind = file\nfile = " +
+                                   scratch("missing.mesh")) +
+                  " --out " + scratch("no_file_out"),
+              "no_file");
+  CHECK(r.status == 2);
 }
 
 TEST_CASE("bad scene input exits 2 naming file, line and key", "[regress][run]") {

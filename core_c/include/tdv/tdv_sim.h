@@ -9,8 +9,12 @@
  * intrinsic tensions -> T1 stage -> gauge.  Cell vertices (the Voronoi dual)
  * are a function of the tension triangulation alone and are built when a
  * step is measured or written.  A failed step restores the state before it,
- * so the last good state can always be written.  Not thread-safe; no
- * printing.
+ * which the caller may then measure and write (the `tdv run` program does,
+ * as its last good state).  tdv_sim_alloc allocates every workspace of the
+ * core: steps and measurements allocate nothing in the core.  The bridge's
+ * multigrid solver, which the flattening reaches through the geometry
+ * table, allocates its handle at the first step and its hierarchy when it
+ * builds one (tdvcg.h).  Not thread-safe; no printing.
  */
 #ifndef TDV_SIM_H
 #define TDV_SIM_H
@@ -86,7 +90,6 @@ const tdv_idx *tdv_sim_last_flips(const tdv_sim *s, tdv_idx *n);
 /** Current state, read-only. */
 const tdv_mesh *tdv_sim_mesh(const tdv_sim *s);
 const tdv_fields *tdv_sim_fields(const tdv_sim *s);
-int64_t tdv_sim_step_count(const tdv_sim *s);
 
 /** The homeostatic boundary ring ([nf], 1 = in the ring) that the last
  *  step used: fixed at t = 0 ([passive] ring = static) or the faces

@@ -54,7 +54,6 @@ struct tdv_sim {
 
 const tdv_mesh *tdv_sim_mesh(const tdv_sim *s) { return s->mesh; }
 const tdv_fields *tdv_sim_fields(const tdv_sim *s) { return s->fields; }
-int64_t tdv_sim_step_count(const tdv_sim *s) { return s->step; }
 const double *tdv_sim_cell_vertices(const tdv_sim *s) { return s->cc; }
 const unsigned char *tdv_sim_ring(const tdv_sim *s) { return s->ring; }
 
