@@ -35,15 +35,6 @@ pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
-# The revision goes into every output header (DESIGN §6 rule 7).
-execute_process(COMMAND git describe --always --dirty --abbrev=12
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE TDV_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT TDV_GIT_REVISION)
-  set(TDV_GIT_REVISION "unknown")
-endif()
-
 add_subdirectory(cgal_bridge)
 add_subdirectory(core_c)
 if(TDV_FUZZ)

@@ -11,11 +11,21 @@
 #   tdv            the program (app/)
 set(TDV_INTERNAL_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/src/common)
 
+# The revision goes into every output header (DESIGN §6 rule 7): taken at
+# every build by revision.cmake, which rewrites revision.c only when it
+# changed.
+set(TDV_REVISION_C ${CMAKE_CURRENT_BINARY_DIR}/revision.c)
+add_custom_target(tdv_revision
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${TDV_REVISION_C}
+                          -P ${CMAKE_CURRENT_SOURCE_DIR}/revision.cmake
+                  BYPRODUCTS ${TDV_REVISION_C} VERBATIM)
+
 file(GLOB TDV_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/common/*.c)
-add_library(tdv_common STATIC ${TDV_COMMON_SOURCES})
+add_library(tdv_common STATIC ${TDV_COMMON_SOURCES} ${TDV_REVISION_C})
+add_dependencies(tdv_common tdv_revision)
 target_include_directories(tdv_common PUBLIC include PRIVATE ${TDV_INTERNAL_INCLUDES})
 target_compile_options(tdv_common PRIVATE ${TDV_WARNINGS})
-target_compile_definitions(tdv_common PRIVATE TDV_GIT_REVISION="${TDV_GIT_REVISION}")
+target_compile_definitions(tdv_common PRIVATE TDV_VERSION_TEXT="${PROJECT_VERSION}")
 target_link_libraries(tdv_common PUBLIC PkgConfig::INIH m)
 
 file(GLOB TDV_MEANFIELD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/meanfield/*.c)

@@ -44,6 +44,31 @@ target_include_directories(tdv_header_checks PRIVATE ${CMAKE_SOURCE_DIR}/core_c/
 target_compile_options(tdv_header_checks PRIVATE ${TDV_WARNINGS})
 target_link_libraries(tdv_header_checks PRIVATE PkgConfig::GSL)
 
+# The mesh-level T1 cases (cases/t1): `tdv case` runs every one and exits 0
+# only when each does what its expected.txt says.
+add_test(NAME "regress: tdv case cases/t1 gives every expected outcome"
+         COMMAND $<TARGET_FILE:tdv> case ${CMAKE_SOURCE_DIR}/cases/t1)
+
+# The independent derivations in Python: derive.py recomputes every expected
+# value of the kites exactly; make_cases.py --check confirms the T1 cases'
+# files are the ones its closed forms write.  Skipped, saying why, without
+# python3.
+find_program(TDV_PYTHON3 python3)
+set(python_tests "regress: cases/kites/derive.py re-derives every kite's expected values"
+    "${CMAKE_SOURCE_DIR}/cases/kites/derive.py"
+    "regress: cases/t1/make_cases.py --check finds the case files as derived"
+    "${CMAKE_SOURCE_DIR}/cases/t1/make_cases.py --check")
+while(python_tests)
+  list(POP_FRONT python_tests name script)
+  separate_arguments(script)
+  if(TDV_PYTHON3)
+    add_test(NAME "${name}" COMMAND ${TDV_PYTHON3} ${script})
+  else()
+    add_test(NAME "${name}" COMMAND ${CMAKE_COMMAND} -E echo "skipped: python3 not found")
+    set_tests_properties("${name}" PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: python3 not found")
+  endif()
+endwhile()
+
 # The fuzz smoke run of the input parsers (fuzz/smoke.cmake).
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/smoke.cmake)
 

@@ -22,6 +22,7 @@ int tdv_cmd_meanfield(int argc, char **argv);
 int tdv_cmd_check(int argc, char **argv);
 int tdv_cmd_kite(int argc, char **argv);
 int tdv_cmd_ltc(int argc, char **argv);
+int tdv_cmd_case(int argc, char **argv);
 int tdv_cmd_bench(int argc, char **argv);
 
 /** Exit code for a status: input errors (EPARSE, EINVAL, EIO while reading
@@ -58,5 +59,26 @@ void tdv_app_default_out(const char *scene, char *buf, size_t cap);
 
 /** Create folder path (and its parents); TDV_EIO with the path on failure. */
 tdv_status tdv_app_mkdir(const char *path, tdv_err *err);
+
+/* ---- folders of cases (tdv kite DIR, tdv case DIR) ---- */
+
+/** Room for a path made of a user-given folder and a case name. */
+#define TDV_APP_PATH_CHARS 4096
+
+/** 1 when path is a folder (a regular file), else 0. */
+int tdv_app_is_dir(const char *path);
+int tdv_app_is_file(const char *path);
+
+/** dir/name into buf[TDV_APP_PATH_CHARS]; 0 when it does not fit. */
+int tdv_app_join(char *buf, const char *dir, const char *name);
+
+/** The names of the subfolders of dir not starting with '.', sorted by
+ *  strcmp (the order of a table of cases), into *names (free with
+ *  tdv_app_free_names); the count, or -1 when dir cannot be read or memory
+ *  runs out (*names NULL then). */
+int tdv_app_list_dirs(const char *dir, char ***names);
+
+/** Free what tdv_app_list_dirs returned; NULL is a no-op. */
+void tdv_app_free_names(char **names, int n);
 
 #endif /* TDV_APP_H */

@@ -1,10 +1,14 @@
 /*
  * app_support.c -- what the subcommands and the benchmarks share: exit
  * codes, error reports, argument parsing of the scene commands (run,
- * meanfield, check) and output folders.
+ * meanfield, check), output folders and folders of cases.
  */
+#define _POSIX_C_SOURCE 200809L
+
+#include <dirent.h>
 #include <errno.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -89,4 +93,58 @@ tdv_status tdv_app_mkdir(const char *path, tdv_err *err) {
     tmp[i] = path[i];
   }
   return TDV_OK;
+}
+
+int tdv_app_is_dir(const char *path) {
+  struct stat st;
+  return stat(path, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+int tdv_app_is_file(const char *path) {
+  struct stat st;
+  return stat(path, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+int tdv_app_join(char *buf, const char *dir, const char *name) {
+  int n = snprintf(buf, TDV_APP_PATH_CHARS, "%s/%s", dir, name);
+  return n > 0 && n < TDV_APP_PATH_CHARS;
+}
+
+static int name_cmp(const void *x, const void *y) {
+  return strcmp(*(char *const *)x, *(char *const *)y);
+}
+
+void tdv_app_free_names(char **names, int n) {
+  if (!names) return;
+  for (int i = 0; i < n; i++) free(names[i]);
+  free(names);
+}
+
+int tdv_app_list_dirs(const char *dir, char ***names) {
+  DIR *d = opendir(dir);
+  struct dirent *ent;
+  char path[TDV_APP_PATH_CHARS];
+  int n = 0, cap = 0, ok = d != NULL;
+  *names = NULL;
+  while (ok && (ent = readdir(d)) != NULL) {
+    if (ent->d_name[0] == '.' || !tdv_app_join(path, dir, ent->d_name) || !tdv_app_is_dir(path))
+      continue;
+    if (n == cap) {
+      char **grown = realloc(*names, (size_t)(cap ? 2 * cap : 16) * sizeof **names);
+      ok = grown != NULL;
+      if (!ok) break;
+      *names = grown;
+      cap = cap ? 2 * cap : 16;
+    }
+    ok = ((*names)[n] = malloc(strlen(ent->d_name) + 1)) != NULL;
+    if (ok) strcpy((*names)[n++], ent->d_name);
+  }
+  if (d) closedir(d);
+  if (!ok) {
+    tdv_app_free_names(*names, n);
+    *names = NULL;
+    return -1;
+  }
+  qsort(*names, (size_t)n, sizeof **names, name_cmp);
+  return n;
 }

@@ -1,10 +1,14 @@
 /*
- * cmd_bench.c -- `tdv bench [--quick] [--out DIR]`: the speed/accuracy
- * benchmarks.  Writes DIR/predicates.csv, constructions.csv, degeneracy.csv
- * (bench_predicates.c), steps.csv and divergence.csv (bench_steps.c),
- * meanfield.csv (bench_meanfield.c) and, for a full run, DIR/RESULTS.md
- * with the tables and degeneracy.png (bench_report.c).  DIR defaults to
- * bench.  --quick finishes in under two minutes.
+ * cmd_bench.c -- `tdv bench [--quick] [--allow-dirty] [--out DIR]`: the
+ * speed/accuracy benchmarks.  Writes DIR/predicates.csv, constructions.csv,
+ * degeneracy.csv (bench_predicates.c), steps.csv and divergence.csv
+ * (bench_steps.c), meanfield.csv (bench_meanfield.c) and, for a full run,
+ * DIR/RESULTS.md with the tables and degeneracy.png (bench_report.c).  DIR
+ * defaults to bench.  --quick runs smaller sizes and fewer repeats and
+ * writes no RESULTS.md.  A full run records the revision it ran on and
+ * refuses to start from a build of uncommitted sources (a "-dirty" or
+ * unknown revision: bench/ must be reproducible from a commit) unless
+ * --allow-dirty, which marks RESULTS.md as not reproducible.
  */
 #include <stdio.h>
 #include <string.h>
@@ -14,14 +18,17 @@
 #include "bench_predicates.h"
 #include "bench_report.h"
 #include "bench_steps.h"
+#include "tdv/tdv_version.h"
 
 int tdv_cmd_bench(int argc, char **argv) {
   const char *out = "bench";
   tdv_err err = {0};
-  int i, quick = 0, rc;
+  int i, quick = 0, allow_dirty = 0, rc;
   for (i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--quick")) {
       quick = 1;
+    } else if (!strcmp(argv[i], "--allow-dirty")) {
+      allow_dirty = 1;
     } else if (!strcmp(argv[i], "--out") && i + 1 < argc) {
       out = argv[++i];
     } else {
@@ -29,6 +36,14 @@ int tdv_cmd_bench(int argc, char **argv) {
       snprintf(what, sizeof what, "unknown argument '%.60s'", argv[i]);
       return tdv_app_usage("bench", what);
     }
+  }
+  if (!quick && !allow_dirty && !tdv_bench_revision_committed(tdv_revision())) {
+    fprintf(stderr,
+            "tdv bench: this build is of revision '%s', not of a commit: results must be "
+            "reproducible from a committed revision (commit, rebuild, run again), or pass "
+            "--allow-dirty to write RESULTS.md marked as not reproducible\n",
+            tdv_revision());
+    return TDV_EXIT_USAGE;
   }
   if (tdv_app_mkdir(out, &err) != TDV_OK) {
     tdv_app_report("bench", TDV_EIO, &err);
@@ -41,7 +56,7 @@ int tdv_cmd_bench(int argc, char **argv) {
     rc = tdv_bench_meanfield(out, quick);
   }
   if (!rc) rc = tdv_bench_steps(out, quick);
-  if (!rc && !quick) rc = tdv_bench_report(out);
+  if (!rc && !quick) rc = tdv_bench_report(out, tdv_revision());
   if (rc) return TDV_EXIT_FAILED;
   fprintf(stderr, "tdv bench: wrote %s/\n", out);
   return TDV_EXIT_OK;

@@ -9,39 +9,16 @@
  * Exit: 0 all good; 1 an expected value does not hold; 2 bad input or
  * usage (the message names file:line and key).
  */
-#define _POSIX_C_SOURCE 200809L
-
-#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "app.h"
 #include "tdv/tdv_kite.h"
 
-/* Room for a path made of a user-given directory and a case name. */
-#define PATH_CHARS 4096
-
 typedef struct tables {
   tdv_geom exact, naive;
 } tables;
-
-static int is_dir(const char *path) {
-  struct stat st;
-  return stat(path, &st) == 0 && S_ISDIR(st.st_mode);
-}
-
-static int is_file(const char *path) {
-  struct stat st;
-  return stat(path, &st) == 0 && S_ISREG(st.st_mode);
-}
-
-/* dir/name into buf; 0 when it does not fit. */
-static int join(char *buf, const char *dir, const char *name) {
-  int n = snprintf(buf, PATH_CHARS, "%s/%s", dir, name);
-  return n > 0 && n < PATH_CHARS;
-}
 
 static tdv_status run_case(const char *ini, const tables *g, tdv_kite_result *r,
                            tdv_err *err) {
@@ -94,47 +71,6 @@ static int one_case(const char *ini, const tables *g) {
 
 /* ---- a directory of cases: table ---------------------------------------- */
 
-static int name_cmp(const void *x, const void *y) {
-  return strcmp(*(char *const *)x, *(char *const *)y);
-}
-
-static void free_names(char **names, int n) {
-  for (int i = 0; i < n; i++) free(names[i]);
-  free(names);
-}
-
-/* Names of the subdirectories of dir (not starting with '.'), sorted, into
- * *names (malloc'ed); the count, or -1 when dir cannot be read or memory
- * runs out. */
-static int list_cases(const char *dir, char ***names) {
-  DIR *d = opendir(dir);
-  struct dirent *ent;
-  char path[PATH_CHARS];
-  int n = 0, cap = 0, ok = d != NULL;
-  *names = NULL;
-  while (ok && (ent = readdir(d)) != NULL) {
-    if (ent->d_name[0] == '.' || !join(path, dir, ent->d_name) || !is_dir(path))
-      continue;
-    if (n == cap) {
-      char **grown = realloc(*names, (size_t)(cap ? 2 * cap : 16) * sizeof **names);
-      ok = grown != NULL;
-      if (!ok) break;
-      *names = grown;
-      cap = cap ? 2 * cap : 16;
-    }
-    ok = ((*names)[n] = malloc(strlen(ent->d_name) + 1)) != NULL;
-    if (ok) strcpy((*names)[n++], ent->d_name);
-  }
-  if (d) closedir(d);
-  if (!ok) {
-    free_names(*names, n);
-    *names = NULL;
-    return -1;
-  }
-  qsort(*names, (size_t)n, sizeof **names, name_cmp);
-  return n;
-}
-
 typedef struct tally {
   int ok, failed, unchecked, errors;
   int exit_code;
@@ -149,16 +85,16 @@ static void print_header(int width) {
 /* One row; the check against expected.txt when the case has one. */
 static void table_row(const char *dir, const char *name, int width,
                       const tables *g, tally *t) {
-  char ini[PATH_CHARS], exp[PATH_CHARS], sub[PATH_CHARS];
+  char ini[TDV_APP_PATH_CHARS], exp[TDV_APP_PATH_CHARS], sub[TDV_APP_PATH_CHARS];
   tdv_kite_result r;
   tdv_kite_check chk;
   tdv_err err = {TDV_OK, NULL, 0, ""};
   tdv_status st = TDV_EINVAL;
   int have_exp;
-  if (join(sub, dir, name) && join(ini, sub, "kite.ini") &&
-      join(exp, sub, "expected.txt"))
+  if (tdv_app_join(sub, dir, name) && tdv_app_join(ini, sub, "kite.ini") &&
+      tdv_app_join(exp, sub, "expected.txt"))
     st = run_case(ini, g, &r, &err);
-  have_exp = st == TDV_OK && is_file(exp);
+  have_exp = st == TDV_OK && tdv_app_is_file(exp);
   if (have_exp) st = tdv_kite_check_expected(exp, &r, &chk, &err);
   if (st != TDV_OK) {
     printf("%-*s  error (see below)\n", width, name);
@@ -187,7 +123,7 @@ static void table_row(const char *dir, const char *name, int width,
 
 static int case_table(const char *dir, const tables *g) {
   char **names;
-  int n = list_cases(dir, &names), width = 4;
+  int n = tdv_app_list_dirs(dir, &names), width = 4;
   tally t = {0, 0, 0, 0, TDV_EXIT_OK};
   if (n <= 0) {
     free(names);
@@ -202,19 +138,24 @@ static int case_table(const char *dir, const tables *g) {
   for (int i = 0; i < n; i++) table_row(dir, names[i], width, g, &t);
   printf("%d cases: %d ok, %d failed, %d without expected.txt, %d errors\n", n,
          t.ok, t.failed, t.unchecked, t.errors);
-  free_names(names, n);
+  tdv_app_free_names(names, n);
   return t.exit_code;
 }
 
 int tdv_cmd_kite(int argc, char **argv) {
-  char ini[PATH_CHARS];
+  char ini[TDV_APP_PATH_CHARS];
   tables g;
   if (argc != 2)
     return tdv_app_usage("kite", "expected one CASE: a kite file, a case "
                                  "directory, or a directory of cases");
+  if (argv[1][0] == '-' && argv[1][1] == '-') {
+    char what[128];
+    snprintf(what, sizeof what, "unknown option '%.60s'", argv[1]);
+    return tdv_app_usage("kite", what);
+  }
   tdv_geom_cgal(&g.exact, TDV_PREDICATES_EXACT, TDV_CONSTRUCTIONS_DOUBLE);
   tdv_geom_cgal(&g.naive, TDV_PREDICATES_NAIVE, TDV_CONSTRUCTIONS_DOUBLE);
-  if (!is_dir(argv[1])) return one_case(argv[1], &g);
-  if (join(ini, argv[1], "kite.ini") && is_file(ini)) return one_case(ini, &g);
+  if (!tdv_app_is_dir(argv[1])) return one_case(argv[1], &g);
+  if (tdv_app_join(ini, argv[1], "kite.ini") && tdv_app_is_file(ini)) return one_case(ini, &g);
   return case_table(argv[1], &g);
 }

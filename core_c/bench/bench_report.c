@@ -185,7 +185,14 @@ static int plot_degeneracy(const char *dir, const char *png) {
   return r;
 }
 
-int tdv_bench_report(const char *dir) {
+int tdv_bench_revision_committed(const char *revision) {
+  static const char dirty[] = "-dirty";
+  const size_t n = strlen(revision), k = sizeof dirty - 1;
+  if (n == 0 || !strcmp(revision, "unknown")) return 0;
+  return !(n >= k && !strcmp(revision + n - k, dirty));
+}
+
+int tdv_bench_report(const char *dir, const char *revision) {
   char path[1200];
   FILE *out;
   int plotted = plot_degeneracy(dir, "degeneracy.png");
@@ -195,10 +202,16 @@ int tdv_bench_report(const char *dir) {
     fprintf(stderr, "tdv bench: cannot write %s\n", path);
     return 1;
   }
-  fprintf(out, "# tdv bench results\n\nWritten by `tdv bench --out %s` (tdv %s). Times are CPU "
+  fprintf(out, "# tdv bench results\n\n");
+  if (!tdv_bench_revision_committed(revision))
+    fprintf(out, "**NOT REPRODUCIBLE: written by a build of uncommitted sources (revision "
+                 "`%s`). Do not commit these results: regenerate them from a committed "
+                 "revision.**\n\n",
+            revision);
+  fprintf(out, "Written by `tdv bench --out %s` at revision `%s` (tdv %s). Times are CPU "
                "times of one core; `wrong` counts sign disagreements with an exact rational "
                "(GMP) oracle on the same inputs.\n",
-          dir, tdv_revision());
+          dir, revision, tdv_version());
   md_table(out, dir, "predicates.csv", "Predicates: cost and wrong signs");
   md_table(out, dir, "constructions.csv", "Circumcentres: error in ulps");
   if (plotted) fprintf(out, "\n![in-circle cost against degeneracy](degeneracy.png)\n");

@@ -4,8 +4,15 @@
 #ifndef TDV_BENCH_REPORT_H
 #define TDV_BENCH_REPORT_H
 
-/** Write dir/RESULTS.md (every CSV of the run as a table) and
- *  dir/degeneracy.png.  Returns 0, or 1 after printing what failed. */
-int tdv_bench_report(const char *dir);
+/** 1 when revision names a commit: not "unknown" and not ending in
+ *  "-dirty" (git describe --dirty: uncommitted changes), else 0. */
+int tdv_bench_revision_committed(const char *revision);
+
+/** Write dir/RESULTS.md (the revision, every CSV of the run as a table)
+ *  and dir/degeneracy.png.  A revision that is not a commit
+ *  (tdv_bench_revision_committed) opens RESULTS.md with a warning that the
+ *  results are not reproducible and must not be committed.  Returns 0, or
+ *  1 after printing what failed. */
+int tdv_bench_report(const char *dir, const char *revision);
 
 #endif /* TDV_BENCH_REPORT_H */

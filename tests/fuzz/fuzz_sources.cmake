@@ -7,6 +7,7 @@ set(TDV_FUZZ_CORE_SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/common/status.c
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/io/scene.c
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/cases/kite.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/cases/expected.c
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/dynamics/t1.c
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/mesh/mesh.c
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/mesh/mesh_check.c

@@ -46,7 +46,8 @@ enum { TDV_MF_ISO_FOKKER_PLANCK = 0, TDV_MF_ISO_RENEWAL = 1 };
 
 /* ---- the scene ---- */
 
-#define TDV_MF_SCENE_NKEYS 32 /* keys in tdv_meanfield_schema() */
+#define TDV_MF_SCENE_NKEYS 32 /* keys of the scene schema (sections run, meanfield, source,
+                                 strain_feedback, isogonal, ensemble) */
 
 /** A mean-field scene: every key of the schema, plus where each was given. */
 typedef struct tdv_meanfield_scene {
@@ -80,10 +81,6 @@ typedef struct tdv_meanfield_scene {
   const char *path;             /* file the scene came from (messages); not owned */
   int line[TDV_MF_SCENE_NKEYS]; /* line each key was given on; 0 not, -1 by --set */
 } tdv_meanfield_scene;
-
-/** The schema of mean-field scenes (sections run, meanfield, source,
- *  strain_feedback, isogonal, ensemble); static storage. */
-const tdv_ini_schema *tdv_meanfield_schema(void);
 
 /** Defaults (docs/meanfield.md): seed 0 (still required in files),
  *  duration 5, output_dt 0.01, q_init 0.4, N_init 0.5, N_angle 0, q0 0.3,

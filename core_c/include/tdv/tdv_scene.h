@@ -99,12 +99,9 @@ tdv_status tdv_scene_load(const char *path, tdv_scene *sc, tdv_err *err);
 tdv_status tdv_scene_set(tdv_scene *sc, const char *assignment, tdv_err *err);
 
 /** After load and overrides: resolve kind-dependent defaults (noise), then
- *  tdv_scene_validate. */
-tdv_status tdv_scene_finish(tdv_scene *sc, tdv_err *err);
-
-/** Combination checks that a single key's range cannot express: dt <=
+ *  the combination checks that a single key's range cannot express: dt <=
  *  duration; kind = file needs [initial] file; TDV_EPARSE naming the keys. */
-tdv_status tdv_scene_validate(const tdv_scene *sc, tdv_err *err);
+tdv_status tdv_scene_finish(tdv_scene *sc, tdv_err *err);
 
 /** Write the resolved scene (loads back to the same values). */
 tdv_status tdv_scene_write(FILE *out, const tdv_scene *sc, tdv_err *err);

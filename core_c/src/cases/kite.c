@@ -2,7 +2,8 @@
  * kite.c -- one hand-built kite (tdv_kite.h): the kite file's schema, its
  * validation with file:line and key, its evaluation through the T1 module
  * on a 4-vertex mesh, and the expected.txt comparator that `tdv kite DIR`
- * and the case tests share.  PAPER: eq:Delaunay, app:passive_tension.
+ * and the case tests share (its line syntax is expected.c's, shared with
+ * the mesh-level cases).  PAPER: eq:Delaunay, app:passive_tension.
  * Prints nothing: `tdv kite` (app/cmd_kite.c) formats the result.
  */
 #include <float.h>
@@ -12,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "expected.h"
 #include "internal.h"
 #include "tdv/tdv_ini.h"
 #include "tdv/tdv_kite.h"
@@ -268,10 +270,7 @@ tdv_status tdv_kite_eval(const tdv_kite *k, const tdv_geom *exact,
   return st;
 }
 
-/* ---- expected.txt ------------------------------------------------------- */
-
-/* Longest line of an expected.txt, newline included. */
-#define EXPECTED_LINE_CHARS 256
+/* ---- expected.txt (the line syntax is expected.c's) --------------------- */
 
 static const char *const result_keys[] = {
     "incircle",         "incircle_naive",     "incircle_naive_flipped",
@@ -292,110 +291,53 @@ static double result_value(const tdv_kite_result *r, size_t i) {
   return v[i];
 }
 
-/* A whole token as a finite number (C locale decimal, as strtod reads it),
- * or true / false when words is set. */
-static int parse_token(const char *s, int words, double *v) {
-  char *end;
-  if (words && !strcmp(s, "true")) return *v = 1.0, 1;
-  if (words && !strcmp(s, "false")) return *v = 0.0, 1;
-  *v = strtod(s, &end);
-  return end != s && *end == '\0' && isfinite(*v);
-}
-
-/* Split s in place into at most max blank-separated tokens; a '#' ends the
- * line.  Returns the count, max + 1 when there are more. */
-static int split(char *s, char *tok[], int max) {
-  int n = 0;
-  for (;;) {
-    while (*s == ' ' || *s == '\t' || *s == '\r' || *s == '\n') s++;
-    if (!*s || *s == '#') return n;
-    if (n == max) return max + 1;
-    tok[n++] = s;
-    while (*s && *s != ' ' && *s != '\t' && *s != '\r' && *s != '\n' &&
-           *s != '#')
-      s++;
-    if (*s == '#') {
-      *s = '\0';
-      return n;
-    }
-    if (*s) *s++ = '\0';
-  }
-}
-
-static void note_failure(tdv_kite_check *out, const char *key, double got,
-                         double want, double tol) {
-  size_t used = strlen(out->detail);
-  if (used + 1 < sizeof out->detail)
-    snprintf(out->detail + used, sizeof out->detail - used,
-             "%s%s got %.17g want %.17g tol %.3g", used ? "; " : "", key, got,
-             want, tol);
-}
-
 /* One value line: tokens key value tolerance. */
-static tdv_status check_line(char *tok[3], const char *path, int lineno,
-                             const tdv_kite_result *r, unsigned *seen,
-                             tdv_kite_check *out, tdv_err *err) {
+static tdv_status check_line(char *tok[3], const tdvi_expected *x, const tdv_kite_result *r,
+                             unsigned *seen, tdv_kite_check *out, tdv_err *err) {
   size_t i = 0;
-  double want, tol, got;
+  double want, tol;
+  tdv_status st;
   while (i < NRESULT && strcmp(tok[0], result_keys[i])) i++;
   if (i == NRESULT)
-    return TDV_FAIL(err, TDV_EPARSE, "%s:%d: unknown key '%.60s'", path,
-                    lineno, tok[0]);
+    return TDV_FAIL(err, TDV_EPARSE, "%s:%d: unknown key '%.60s'", x->path, x->line, tok[0]);
   if (*seen & (1u << i))
-    return TDV_FAIL(err, TDV_EPARSE, "%s:%d: %s given twice", path, lineno,
-                    tok[0]);
+    return TDV_FAIL(err, TDV_EPARSE, "%s:%d: %s given twice", x->path, x->line, tok[0]);
   *seen |= 1u << i;
-  if (!parse_token(tok[1], 1, &want))
-    return TDV_FAIL(err, TDV_EPARSE, "%s:%d: %s: '%.40s' is not a finite "
-                    "number, true or false", path, lineno, tok[0], tok[1]);
-  if (!parse_token(tok[2], 0, &tol) || tol < 0.0)
-    return TDV_FAIL(err, TDV_EPARSE, "%s:%d: %s: tolerance '%.40s' is not a "
-                    "finite number >= 0", path, lineno, tok[0], tok[2]);
-  got = result_value(r, i);
-  out->checked++;
-  if (!(fabs(got - want) <= tol)) {
-    out->failed++;
-    note_failure(out, tok[0], got, want, tol);
-  }
+  if ((st = tdvi_expected_value(x, tok[0], tok[1], tok[2], &want, &tol, err)) != TDV_OK)
+    return st;
+  tdvi_expected_compare(out, tok[0], result_value(r, i), want, tol);
   return TDV_OK;
 }
 
-static tdv_status check_stream(FILE *in, const char *path,
-                               const tdv_kite_result *r, tdv_kite_check *out,
+static tdv_status check_stream(tdvi_expected *x, const tdv_kite_result *r, tdv_kite_check *out,
                                tdv_err *err) {
-  char line[EXPECTED_LINE_CHARS + 1], *tok[3];
+  char *tok[TDVI_EXPECTED_MAX_TOKENS];
   unsigned seen = 0;
-  for (int lineno = 1; fgets(line, sizeof line, in); lineno++) {
-    size_t n = strlen(line);
-    int ntok;
-    tdv_status st;
-    if (n == EXPECTED_LINE_CHARS && line[n - 1] != '\n')
-      return TDV_FAIL(err, TDV_EPARSE, "%s:%d: line longer than %d characters",
-                      path, lineno, EXPECTED_LINE_CHARS - 1);
-    ntok = split(line, tok, 3);
-    if (ntok == 0) continue;
+  int ntok;
+  tdv_status st;
+  while ((st = tdvi_expected_next(x, tok, &ntok, err)) == TDV_OK && ntok > 0) {
     if (ntok != 3)
-      return TDV_FAIL(err, TDV_EPARSE,
-                      "%s:%d: expected 'key value tolerance'", path, lineno);
-    st = check_line(tok, path, lineno, r, &seen, out, err);
-    if (st != TDV_OK) return st;
+      return TDV_FAIL(err, TDV_EPARSE, "%s:%d: expected 'key value tolerance'", x->path,
+                      x->line);
+    if ((st = check_line(tok, x, r, &seen, out, err)) != TDV_OK) return st;
   }
-  if (ferror(in)) return TDV_FAIL(err, TDV_EIO, "%s: read error", path);
-  if (out->checked == 0)
-    return TDV_FAIL(err, TDV_EPARSE, "%s: no expected values", path);
+  if (st != TDV_OK) return st;
+  if (out->checked == 0) return TDV_FAIL(err, TDV_EPARSE, "%s: no expected values", x->path);
   return TDV_OK;
 }
 
 tdv_status tdv_kite_check_expected(const char *path, const tdv_kite_result *r,
                                    tdv_kite_check *out, tdv_err *err) {
-  FILE *in;
+  tdvi_expected x;
   tdv_status st;
   if (!path || !r || !out)
     return TDV_FAIL(err, TDV_EINVAL, "kite: NULL path, result or check");
   memset(out, 0, sizeof *out);
-  in = fopen(path, "r");
-  if (!in) return TDV_FAIL(err, TDV_EIO, "%s: cannot open", path);
-  st = check_stream(in, path, r, out, err);
-  fclose(in);
+  x.path = path;
+  x.line = 0;
+  x.in = fopen(path, "r");
+  if (!x.in) return TDV_FAIL(err, TDV_EIO, "%s: cannot open", path);
+  st = check_stream(&x, r, out, err);
+  fclose(x.in);
   return st;
 }

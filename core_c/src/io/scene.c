@@ -129,7 +129,8 @@ static void resolve_defaults(tdv_scene *sc) {
     sc->noise = sc->initial_kind == TDV_INITIAL_HARD_DISKS ? 0.075 : 0.1;
 }
 
-tdv_status tdv_scene_validate(const tdv_scene *sc, tdv_err *err) {
+/* The combination checks of tdv_scene_finish. */
+static tdv_status validate(const tdv_scene *sc, tdv_err *err) {
   if (sc->dt > sc->duration && sc->duration > 0)
     return TDV_FAIL(err, TDV_EPARSE, "scene %s: [run] dt = %g exceeds duration = %g", sc->path,
                     sc->dt, sc->duration);
@@ -151,7 +152,7 @@ tdv_status tdv_scene_set(tdv_scene *sc, const char *assignment, tdv_err *err) {
 
 tdv_status tdv_scene_finish(tdv_scene *sc, tdv_err *err) {
   resolve_defaults(sc);
-  return tdv_scene_validate(sc, err);
+  return validate(sc, err);
 }
 
 tdv_status tdv_scene_write(FILE *out, const tdv_scene *sc, tdv_err *err) {

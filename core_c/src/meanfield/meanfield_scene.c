@@ -105,7 +105,6 @@ _Static_assert(sizeof keys / sizeof keys[0] == TDV_MF_SCENE_NKEYS,
 static const tdv_ini_schema schema = {sections, sizeof sections / sizeof sections[0], keys,
                                       sizeof keys / sizeof keys[0]};
 
-const tdv_ini_schema *tdv_meanfield_schema(void) { return &schema; }
 
 void tdv_meanfield_scene_default(tdv_meanfield_scene *s) {
   memset(s, 0, sizeof *s);
