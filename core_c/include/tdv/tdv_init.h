@@ -40,7 +40,8 @@ typedef struct tdv_init_opts {
   tdv_idx nx, ny;       /* lattice: points per row, rows; disks: disks per
                            crystal row, crystal rows.  Default 26 x 42 (the
                            reference's "bridge" packing, 1092 disks). */
-  double shear;         /* s > -1 of the shear above; default 0 */
+  double shear;         /* s > -1 of the shear above; default 0.2 (the
+                           reference's lattices and germ band) */
   double lattice_noise; /* lattice: Gaussian sigma per coordinate of the
                            interior points, lattice spacings; default 0.1 */
   double rho;           /* disks: packing fraction in (0, pi/(2 sqrt 3)];

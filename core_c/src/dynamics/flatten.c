@@ -20,17 +20,18 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "defaults.h"
 #include "internal.h"
 #include "tdv/tdv_flatten.h"
 
-/* Default gradient tolerance, relative to the mean target Lbar.  The
+/* The default gradient tolerance TDV_DEFAULT_GTOL (defaults.h), 1e-10
+ * relative to the mean target Lbar.  The
  * gradient's round-off floor is about 1e-15 Lbar (a component sums ~12
  * terms |r| |dr/dx| built from coordinates of relative error 1e-16), so
  * 1e-10 keeps five decades of margin, and it is seven decades below the
  * target change of one feedback step (dt |g| ~ 1e-3 Lbar): the flattening
  * error never shows in the dynamics.  The reference's 1e-4 absolute (CG)
  * leaves errors comparable to a tenth of a step. */
-#define FLATTEN_GTOL 1e-10
 
 /* Default step tolerance, relative to Lbar + max |x|: an accepted step that
  * moves no coordinate by more than ~50 ulps of the largest coordinate can
@@ -97,14 +98,14 @@ struct tdv_flatten_ws {
 
 tdv_flatten_opts tdv_flatten_opts_default(void) {
   tdv_flatten_opts o;
-  o.mu_A = 0.01;
+  o.mu_A = TDV_DEFAULT_MU_AREA;
   o.A0 = sqrt(3.0) / 4.0;
   o.relu_weight = 100.0;
   o.relu_frac = 0.25;
-  o.gtol = FLATTEN_GTOL;
+  o.gtol = TDV_DEFAULT_GTOL;
   o.xtol = FLATTEN_XTOL;
   o.damping = FLATTEN_DAMPING;
-  o.max_iter = 50;
+  o.max_iter = TDV_DEFAULT_MAX_ITER;
   o.solver = TDV_FLATTEN_MULTIGRID;
   o.forcing = FLATTEN_FORCING;
   o.cg_max_iter = FLATTEN_CG_MAX_ITER;

@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "defaults.h"
 #include "internal.h"
 #include "tdv/tdv_t1.h"
 #include "tdv/tdv_voronoi.h"
@@ -175,8 +176,8 @@ tdv_status tdv_t1_apply(tdv_mesh *m, tdv_fields *f, tdv_idx e,
 
 tdv_t1_opts tdv_t1_opts_default(void) {
   tdv_t1_opts o;
-  o.threshold = 0.0;
-  o.refractory = 0;
+  o.threshold = TDV_DEFAULT_T1_THRESHOLD;
+  o.refractory = TDV_DEFAULT_T1_REFRACTORY;
   o.max_flips = 0;
   return o;
 }

@@ -14,6 +14,7 @@
 
 #include <gsl/gsl_pow_int.h>
 
+#include "defaults.h"
 #include "internal.h"
 #include "tdv/tdv_tension.h"
 
@@ -26,12 +27,12 @@
 tdv_tension_opts tdv_tension_opts_default(void) {
   tdv_tension_opts o;
   o.law = TDV_LAW_POWER_CUTOFF;
-  o.n = 4.0;
-  o.cutoff = 0.3;
-  o.rate = 6.0;
+  o.n = TDV_DEFAULT_N;
+  o.cutoff = TDV_DEFAULT_CUTOFF;
+  o.rate = TDV_DEFAULT_PASSIVE_RATE;
   o.source_strength = 0.0;
   o.source_angle = 0.0;
-  o.dt = 0.005;
+  o.dt = TDV_DEFAULT_DT;
   return o;
 }
 

@@ -13,6 +13,7 @@
 #include <gsl/gsl_randist.h>
 
 #include "init_internal.h"
+#include "defaults.h"
 #include "internal.h"
 #include "tdv/tdv_init.h"
 
@@ -23,13 +24,13 @@
 tdv_init_opts tdv_init_opts_default(void) {
   tdv_init_opts o;
   o.kind = TDV_INIT_LATTICE;
-  o.nx = 26;
-  o.ny = 42;
-  o.shear = 0.0;
-  o.lattice_noise = 0.1;
-  o.rho = 0.7;
+  o.nx = TDV_DEFAULT_NX;
+  o.ny = TDV_DEFAULT_NY;
+  o.shear = TDV_DEFAULT_SHEAR;
+  o.lattice_noise = TDV_DEFAULT_LATTICE_NOISE;
+  o.rho = TDV_DEFAULT_RHO;
   tdv_init_disks_reference_chains(o.rho, &o.n_chains, &o.chain_length);
-  o.disk_noise = 0.075;
+  o.disk_noise = TDV_DEFAULT_DISK_NOISE;
   o.strip = 0.75;
   return o;
 }

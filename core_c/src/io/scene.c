@@ -1,13 +1,15 @@
 /*
  * scene.c -- the schema, defaults and combination checks of the `tdv run`
  * scene.  Parsing itself is tdv_ini's; this file only says what the keys
- * are.  Defaults: reference_code.md §2.6, except [t1] threshold = 0 (the
- * paper's exact Delaunay criterion, eq:Delaunay).
+ * are.  Defaults: those of the modules, from defaults.h (reference_code.md
+ * §2.6, except [t1] threshold = 0, the paper's exact Delaunay criterion,
+ * eq:Delaunay).
  */
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
 
+#include "defaults.h"
 #include "internal.h"
 #include "tdv/tdv_scene.h"
 
@@ -93,25 +95,25 @@ tdv_scene tdv_scene_default(void) {
   memset(&sc, 0, sizeof sc);
   sc.seed = 0;
   sc.duration = 2.5; /* 500 steps of the reference (reference §0) */
-  sc.dt = 0.005;
+  sc.dt = TDV_DEFAULT_DT;
   sc.output_every = 10;
   sc.initial_kind = TDV_INITIAL_LATTICE;
-  sc.nx = 40;
-  sc.ny = 26;
+  sc.nx = TDV_DEFAULT_NX;
+  sc.ny = TDV_DEFAULT_NY;
   sc.noise = TDV_SCENE_NOISE_DEFAULT;
-  sc.shear = 0.2;
-  sc.rho = 0.7;
+  sc.shear = TDV_DEFAULT_SHEAR;
+  sc.rho = TDV_DEFAULT_RHO;
   sc.law = TDV_SCENE_LAW_POWER_CUTOFF;
-  sc.n = 4;
-  sc.cutoff = 0.3;
-  sc.passive_rate = 6;
+  sc.n = TDV_DEFAULT_N;
+  sc.cutoff = TDV_DEFAULT_CUTOFF;
+  sc.passive_rate = TDV_DEFAULT_PASSIVE_RATE;
   sc.ring = TDV_RING_STATIC;
-  sc.t1_threshold = 0;
-  sc.t1_refractory = 0;
-  sc.relax = 400; /* e^-2 per step at dt = 0.005 (reference §2.3) */
-  sc.mu_area = 0.01;
-  sc.gtol = 1e-10;
-  sc.max_iter = 50;
+  sc.t1_threshold = TDV_DEFAULT_T1_THRESHOLD;
+  sc.t1_refractory = TDV_DEFAULT_T1_REFRACTORY;
+  sc.relax = TDV_DEFAULT_RELAX;
+  sc.mu_area = TDV_DEFAULT_MU_AREA;
+  sc.gtol = TDV_DEFAULT_GTOL;
+  sc.max_iter = TDV_DEFAULT_MAX_ITER;
   sc.predicates = TDV_PREDICATES_EXACT;
   sc.constructions = TDV_CONSTRUCTIONS_DOUBLE;
   sc.has_source = 0;
@@ -126,7 +128,8 @@ tdv_scene tdv_scene_default(void) {
    (reference §6); an unset noise takes the value of the kind. */
 static void resolve_defaults(tdv_scene *sc) {
   if (sc->noise == TDV_SCENE_NOISE_DEFAULT)
-    sc->noise = sc->initial_kind == TDV_INITIAL_HARD_DISKS ? 0.075 : 0.1;
+    sc->noise = sc->initial_kind == TDV_INITIAL_HARD_DISKS ? TDV_DEFAULT_DISK_NOISE
+                                                           : TDV_DEFAULT_LATTICE_NOISE;
 }
 
 /* The combination checks of tdv_scene_finish. */
