@@ -19,6 +19,7 @@
 #include "oracle_gmp.h"
 #include "tdvcg/tdvcg.h"
 #include "../../cgal_bridge/src/guard.hpp"
+#include "owners.h"
 
 namespace {
 
@@ -260,8 +261,8 @@ TEST_CASE("exact signs agree with the GMP oracle on seeded random near-degenerat
           "[bridge]") {
   // Points snapped to a coarse grid plus a few-ulp jitter: many exact zeros
   // and near-zeros, where the filter must fall back to exact arithmetic.
-  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
-  gsl_rng_set(rng, 20240611);
+  tdvt::rng_ptr owner = tdvt::make_rng(20240611);
+  gsl_rng *rng = owner.get();
   const double jitter = std::ldexp(1.0, -52);
   auto draw = [&]() {
     const double gx = static_cast<double>(gsl_rng_uniform_int(rng, 5));
@@ -279,7 +280,6 @@ TEST_CASE("exact signs agree with the GMP oracle on seeded random near-degenerat
     REQUIRE(tdvcg_incircle(a.p, b.p, c.p, d.p) == s);
     zeros += (o == 0) + (s == 0);
   }
-  gsl_rng_free(rng);
   CHECK(zeros > 100);  // the sample does reach the degenerate cases
 }
 
@@ -316,8 +316,8 @@ TEST_CASE("circumcenter: closed forms and correct rounding", "[bridge]") {
     CHECK(o[1] == 2.0 / 3.0);
   }
   SECTION("exact mode is the nearest double on seeded random triangles") {
-    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
-    gsl_rng_set(rng, 7);
+    tdvt::rng_ptr owner = tdvt::make_rng(7);
+    gsl_rng *rng = owner.get();
     int checked = 0;
     for (int t = 0; t < 500; ++t) {
       double v[6];
@@ -330,7 +330,6 @@ TEST_CASE("circumcenter: closed forms and correct rounding", "[bridge]") {
       CHECK(is_nearest(o[1], q[1]));
       ++checked;
     }
-    gsl_rng_free(rng);
     CHECK(checked == 500);
   }
 }

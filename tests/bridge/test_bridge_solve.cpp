@@ -15,6 +15,7 @@
 #include <gsl/gsl_rng.h>
 
 #include "oracle_gmp.h"
+#include "owners.h"
 #include "tdvcg/tdvcg.h"
 
 namespace {
@@ -64,11 +65,9 @@ void check_delaunay(const std::vector<double> &xy, const std::vector<Tri> &t) {
 }
 
 std::vector<double> random_points(unsigned long seed, int n) {
-  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
-  gsl_rng_set(rng, seed);
+  tdvt::rng_ptr rng = tdvt::make_rng(seed);
   std::vector<double> xy(2 * n);
-  for (double &v : xy) v = gsl_rng_uniform(rng);
-  gsl_rng_free(rng);
+  for (double &v : xy) v = gsl_rng_uniform(rng.get());
   return xy;
 }
 

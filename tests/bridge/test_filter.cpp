@@ -19,21 +19,19 @@
 #include "oracle_gmp.h"
 #include "tdvcg/tdvcg.h"
 #include "../../cgal_bridge/src/filter.hpp"
+#include "owners.h"
 
 namespace {
 
+// The seeded generator of tests/support/owners.h with the two draws used here.
 struct Rng {
-  gsl_rng *r;
-  explicit Rng(unsigned long seed) : r(gsl_rng_alloc(gsl_rng_mt19937)) {
-    gsl_rng_set(r, seed);
-  }
-  ~Rng() { gsl_rng_free(r); }
-  Rng(const Rng &) = delete;
-  Rng &operator=(const Rng &) = delete;
-  double uniform(double lo, double hi) { return lo + (hi - lo) * gsl_rng_uniform(r); }
+  tdvt::rng_ptr r;
+  explicit Rng(unsigned long seed) : r(tdvt::make_rng(seed)) {}
+  double uniform(double lo, double hi) { return lo + (hi - lo) * gsl_rng_uniform(r.get()); }
   // Integer in [-m, m].
   long integer(long m) {
-    return static_cast<long>(gsl_rng_uniform_int(r, 2 * static_cast<unsigned long>(m) + 1)) - m;
+    return static_cast<long>(gsl_rng_uniform_int(r.get(), 2 * static_cast<unsigned long>(m) + 1)) -
+           m;
   }
 };
 
@@ -86,7 +84,7 @@ Quad cocircular_rectangle(Rng &g) {
   const long m = 1 + g.integer(127) + 127;  // 1 .. 255
   const long cx[4] = {X, X + p, X + p - m * q, X - m * q};
   const long cy[4] = {Y, Y + q, Y + q + m * p, Y + m * p};
-  const int shift = static_cast<int>(gsl_rng_uniform_int(g.r, 4));
+  const int shift = static_cast<int>(gsl_rng_uniform_int(g.r.get(), 4));
   Quad r;
   for (int i = 0; i < 4; ++i) {
     const int j = (i + shift) % 4;
@@ -139,7 +137,7 @@ Quad collinear_mixed(Rng &g) {
   Quad q{};
   for (int k = 0; k < 3; ++k) {
     const long m = g.integer(1L << 20) * (1L << 20) + g.integer(1L << 19);
-    const int e = -50 - static_cast<int>(gsl_rng_uniform_int(g.r, 31));
+    const int e = -50 - static_cast<int>(gsl_rng_uniform_int(g.r.get(), 31));
     q.p[k][0] = std::ldexp(static_cast<double>(m * qx), e);
     q.p[k][1] = std::ldexp(static_cast<double>(m * qy), e);
   }

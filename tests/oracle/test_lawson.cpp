@@ -25,10 +25,7 @@ namespace {
 
 using tdvt::mesh_ptr;
 
-struct rng_free {
-  void operator()(gsl_rng *r) const { gsl_rng_free(r); }
-};
-using rng_ptr = std::unique_ptr<gsl_rng, rng_free>;
+using tdvt::rng_ptr;
 
 std::vector<tdv_idx> delaunay(const tdv_geom &g, const std::vector<double> &xy) {
   size_t n = xy.size() / 2, cap = 2 * n, nt = 0;
@@ -129,8 +126,7 @@ TEST_CASE("oracle: Lawson flips repair displaced points to CGAL's Delaunay",
     const int n = run.n;
     const unsigned long seed = run.seed;
     INFO("n " << n << " seed " << seed);
-    rng_ptr rng(gsl_rng_alloc(gsl_rng_mt19937));
-    gsl_rng_set(rng.get(), seed);
+    rng_ptr rng = tdvt::make_rng(seed);
     std::vector<double> xy(2 * (size_t)n), dir(2 * (size_t)n);
     for (double &v : xy) v = gsl_rng_uniform(rng.get());
     for (double &v : dir) v = 2.0 * gsl_rng_uniform(rng.get()) - 1.0;

@@ -10,10 +10,7 @@ extern "C" {
 }
 
 namespace {
-struct fields_free {
-  void operator()(tdv_fields *f) const { tdv_fields_free(f); }
-};
-using fields_ptr = std::unique_ptr<tdv_fields, fields_free>;
+using tdvt::fields_ptr;
 } // namespace
 
 TEST_CASE("fields alloc zeroes, refuses a negative count", "[unit][fields]") {

@@ -18,14 +18,8 @@ extern "C" {
 }
 
 namespace {
-struct ws_free {
-  void operator()(tdv_flatten_ws *w) const { tdv_flatten_ws_free(w); }
-};
-using ws_ptr = std::unique_ptr<tdv_flatten_ws, ws_free>;
-struct fields_free {
-  void operator()(tdv_fields *f) const { tdv_fields_free(f); }
-};
-using fields_ptr = std::unique_ptr<tdv_fields, fields_free>;
+using ws_ptr = tdvt::flatten_ws_ptr;
+using tdvt::fields_ptr;
 
 const double A0 = std::sqrt(3.0) / 4;
 

@@ -18,16 +18,6 @@ extern "C" {
 
 namespace {
 
-struct rng_ptr {
-  gsl_rng *r;
-  explicit rng_ptr(unsigned long seed) : r(gsl_rng_alloc(gsl_rng_mt19937)) {
-    gsl_rng_set(r, seed);
-  }
-  ~rng_ptr() { gsl_rng_free(r); }
-  rng_ptr(const rng_ptr &) = delete;
-  rng_ptr &operator=(const rng_ptr &) = delete;
-};
-
 tdv_init_opts lattice_opts(int nx, int ny, double noise, double shear) {
   tdv_init_opts o = tdv_init_opts_default();
   o.kind = TDV_INIT_LATTICE;
@@ -41,8 +31,8 @@ tdv_init_opts lattice_opts(int nx, int ny, double noise, double shear) {
 tdvt::mesh_ptr build(const tdv_init_opts &o, unsigned long seed,
                      tdv_err *err = nullptr) {
   const tdv_geom geo = tdvt::exact_geom();
-  rng_ptr rng(seed);
-  return tdvt::mesh_ptr(tdv_init_build(&o, &geo, rng.r, err));
+  tdvt::rng_ptr rng = tdvt::make_rng(seed);
+  return tdvt::mesh_ptr(tdv_init_build(&o, &geo, rng.get(), err));
 }
 
 double mean_edge(const tdv_mesh *m) {
@@ -234,12 +224,13 @@ TEST_CASE("hard disks reach the packing fraction without overlaps, reproducibly"
     // for the mixing checks; seeds compared on 40 chains.
     std::vector<double> full = crystal, a = crystal, b = crystal, c = crystal;
     {
-      rng_ptr r0(7), r1(7), r2(7), r3(8);
-      REQUIRE(tdv_init_disks_ecmc(n, full.data(), box, r, chains / 3, length, r0.r, nullptr) ==
+      tdvt::rng_ptr r0 = tdvt::make_rng(7), r1 = tdvt::make_rng(7), r2 = tdvt::make_rng(7),
+                    r3 = tdvt::make_rng(8);
+      REQUIRE(tdv_init_disks_ecmc(n, full.data(), box, r, chains / 3, length, r0.get(), nullptr) ==
               TDV_OK);
-      REQUIRE(tdv_init_disks_ecmc(n, a.data(), box, r, 40, length, r1.r, nullptr) == TDV_OK);
-      REQUIRE(tdv_init_disks_ecmc(n, b.data(), box, r, 40, length, r2.r, nullptr) == TDV_OK);
-      REQUIRE(tdv_init_disks_ecmc(n, c.data(), box, r, 40, length, r3.r, nullptr) == TDV_OK);
+      REQUIRE(tdv_init_disks_ecmc(n, a.data(), box, r, 40, length, r1.get(), nullptr) == TDV_OK);
+      REQUIRE(tdv_init_disks_ecmc(n, b.data(), box, r, 40, length, r2.get(), nullptr) == TDV_OK);
+      REQUIRE(tdv_init_disks_ecmc(n, c.data(), box, r, 40, length, r3.get(), nullptr) == TDV_OK);
     }
     CHECK(std::memcmp(a.data(), b.data(), sizeof(double) * 2 * n) == 0);
     CHECK(std::memcmp(a.data(), c.data(), sizeof(double) * 2 * n) != 0);
@@ -386,9 +377,9 @@ TEST_CASE("ECMC on a jammed line of touching disks: TDV_ENOCONV",
   const double box[2] = {2.0, 1.0}, r = 0.125;
   std::vector<double> xy;
   for (int i = 0; i < n; ++i) xy.insert(xy.end(), {0.25 * i, 0.5});
-  rng_ptr rng(3);
+  tdvt::rng_ptr rng = tdvt::make_rng(3);
   tdv_err err{};
-  CHECK(tdv_init_disks_ecmc(n, xy.data(), box, r, 64, 1.0, rng.r, &err) == TDV_ENOCONV);
+  CHECK(tdv_init_disks_ecmc(n, xy.data(), box, r, 64, 1.0, rng.get(), &err) == TDV_ENOCONV);
   CHECK(std::string(err.msg).find("stuck") != std::string::npos);
   double dmin = 0.0;
   REQUIRE(tdv_init_disks_min_distance(n, xy.data(), box, &dmin, nullptr) == TDV_OK);
@@ -397,10 +388,10 @@ TEST_CASE("ECMC on a jammed line of touching disks: TDV_ENOCONV",
 
 TEST_CASE("initial-condition errors", "[unit][init]") {
   const tdv_geom geo = tdvt::exact_geom();
-  rng_ptr rng(1);
+  tdvt::rng_ptr rng = tdvt::make_rng(1);
   tdv_err err{};
   auto refuse = [&](tdv_init_opts o, tdv_status want) {
-    tdvt::mesh_ptr m(tdv_init_build(&o, &geo, rng.r, &err));
+    tdvt::mesh_ptr m(tdv_init_build(&o, &geo, rng.get(), &err));
     CHECK_FALSE(m);
     CHECK(err.code == want);
   };
@@ -446,7 +437,7 @@ TEST_CASE("initial-condition errors", "[unit][init]") {
   o.kind = TDV_INIT_HARD_DISKS;
   CHECK(tdv_init_hard_disks(&o, &geo, nullptr, &err) == nullptr);
   CHECK(err.code == TDV_EINVAL);
-  CHECK(tdv_init_lattice(&o, nullptr, rng.r, &err) == nullptr);
+  CHECK(tdv_init_lattice(&o, nullptr, rng.get(), &err) == nullptr);
   CHECK(err.code == TDV_EINVAL);
 
   std::vector<double> xy(2 * 36);
@@ -457,8 +448,8 @@ TEST_CASE("initial-condition errors", "[unit][init]") {
   // apart; 2r > that for rho > (3/4) pi / (2 sqrt 3) = 0.680.
   CHECK(tdv_init_disks_crystal(6, 5, 0.7, xy.data(), box, &r, &err) == TDV_EINVAL);
   CHECK(tdv_init_disks_crystal(6, 5, 0.65, xy.data(), box, &r, &err) == TDV_OK);
-  CHECK(tdv_init_disks_ecmc(36, xy.data(), box, 0.3, 1, 1.0, rng.r, &err) == TDV_EINVAL);
-  CHECK(tdv_init_disks_ecmc(36, xy.data(), box, r, -1, 1.0, rng.r, &err) == TDV_EINVAL);
+  CHECK(tdv_init_disks_ecmc(36, xy.data(), box, 0.3, 1, 1.0, rng.get(), &err) == TDV_EINVAL);
+  CHECK(tdv_init_disks_ecmc(36, xy.data(), box, r, -1, 1.0, rng.get(), &err) == TDV_EINVAL);
   double d;
   CHECK(tdv_init_disks_min_distance(1, xy.data(), box, &d, &err) == TDV_EINVAL);
 }

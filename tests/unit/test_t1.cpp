@@ -20,10 +20,7 @@ namespace {
 
 using tdvt::mesh_ptr;
 
-struct fields_free {
-  void operator()(tdv_fields *f) const { tdv_fields_free(f); }
-};
-using fields_ptr = std::unique_ptr<tdv_fields, fields_free>;
+using tdvt::fields_ptr;
 
 fields_ptr geometric_fields(const tdv_mesh *m) {
   fields_ptr f(tdv_fields_alloc(2 * m->ne, nullptr));

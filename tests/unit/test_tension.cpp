@@ -15,10 +15,7 @@ extern "C" {
 }
 
 namespace {
-struct fields_free {
-  void operator()(tdv_fields *f) const { tdv_fields_free(f); }
-};
-using fields_ptr = std::unique_ptr<tdv_fields, fields_free>;
+using tdvt::fields_ptr;
 
 // Deterministic pseudo-random numbers in [-1, 1] (a fixed sequence of the
 // Weyl generator frac(k * golden ratio)), so tests need no RNG state.
