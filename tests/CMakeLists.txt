@@ -73,8 +73,8 @@ endwhile()
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/smoke.cmake)
 
 # -O0 and -O2 give byte-identical outputs (regress/o0_o2.cmake): builds only
-# the `tdv` target of the O0 preset into build/O0 (reused when present; about
-# a minute from scratch on 2 cores), then runs two small scenes with both
+# the `tdv` target of the O0 preset into build/O0 (reused when present), then
+# runs two small scenes with both
 # binaries.  Only in optimised builds, where TARGET_FILE:tdv is the -O2 one.
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_test(NAME "regress: -O0 and -O2 builds write byte-identical series.csv"

@@ -33,15 +33,13 @@ using Sp = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 using Vec = Eigen::VectorXd;
 
 /* At or below this many points the coarsest level is factorised: the LDLT
- * of a few hundred unknowns of a planar stencil costs less than one
- * fine-level sweep of a 10^4-point mesh. */
+ * of a few hundred unknowns of a planar stencil has a few thousand
+ * nonzeros, fewer than one fine-level sweep of a 10^4-point mesh touches. */
 constexpr int32_t kCoarsestPoints = 200;
 
 /* Spacing of the first coarse grid in mean point spacings.  2 needs fewer
- * iterations but a denser coarse level, 4 the reverse; 3 is the fastest
- * (measured on the flattening at 10^3 and 10^4 cells: 2 needs 6.1
- * iterations a solve instead of 7.8 but takes 6-14 % longer, 4 needs 9.3
- * and takes 25-35 % longer). */
+ * iterations but a denser coarse level, 4 the reverse; 3 was the fastest
+ * of the three on the flattening (docs/solver.md). */
 constexpr double kFirstSpacing = 3.0;
 
 /* Coarsening stops after this many levels whatever the size (2^30 h spans
@@ -61,10 +59,9 @@ constexpr double kMinNodeWeight = 1.0;
 /* A kept hierarchy is rebuilt after this many solves.  The flattening's
  * matrix drifts by ~1e-3 relative per time step (3 solves), and T1 flips
  * change a few of its rows in most steps; the iterations a solve needs
- * barely feel it (measured at 1.5e3 cells: 6.9 a solve rebuilding every 3
- * solves, 7.1 every 32, 7.4 every 100), while a build costs about ten
- * iterations (1e4 and 1e5 points), so every 32 solves (~10 steps) keeps
- * the builds under ~5 % of the work. */
+ * barely feel it (docs/solver.md), while a build costs about ten
+ * iterations, so every 32 solves (~10 steps) keeps the builds a few per
+ * cent of the iterations. */
 constexpr int64_t kRefreshSolves = 32;
 
 /* A solve marks the hierarchy as stale when its residual fell by less than

@@ -53,8 +53,8 @@ static void clear2(mpq_t v[2]) { mpq_clear(v[0]); mpq_clear(v[1]); }
  * double is m 2^e with m a 53-bit integer (frexp, then 2^53).  Every
  * coordinate is scaled by the same 2^-e0 > 0, which multiplies a
  * determinant homogeneous of degree g in the coordinate differences by
- * 2^(-g e0) and so keeps its sign; integers need no gcd, which makes this
- * several times faster than rationals. */
+ * 2^(-g e0) and so keeps its sign; integers need no gcd, as rationals
+ * would after every operation. */
 static void to_integers(int n, const double *v, mpz_t *z) {
   double m[8];
   int e[8], e0 = 0, have = 0, k;

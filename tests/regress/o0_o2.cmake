@@ -57,8 +57,8 @@ file(LOCK "${SOURCE_DIR}/build/O0.lock" RELEASE)
 
 # Two scenes that exercise every stage: a sheared lattice (T1s, handover,
 # multigrid flattening) and hard disks with exact constructions and the
-# paper's feedback law.  A few seconds each at -O0 (measured: 300 steps of
-# 280 vertices with 389 T1s, 100 steps of 54 disk cells with 48).
+# paper's feedback law: 300 steps of 280 vertices with 389 T1s, 100 steps of
+# 54 disk cells with 48 T1s, small enough for an -O0 binary.
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
 file(WRITE "${WORK_DIR}/lattice.ini" "[run]

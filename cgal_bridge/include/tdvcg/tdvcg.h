@@ -49,18 +49,25 @@ const char *tdvcg_strstatus(tdvcg_status s) TDVCG_NOEXCEPT;
 
 /* ---------------------------------------------------------------- predicates
  * Signs are +1, 0, -1.  Precondition (not checked): every coordinate finite.
- * Scalar predicates cannot fail.
+ * Scalar predicates cannot report a failure: the exact ones answer 0 when
+ * their exact fallback runs out of memory (below).
  */
 
 /** Exact sign of the orientation of (a, b, c): +1 counter-clockwise (c left of
- *  a->b), 0 collinear, -1 clockwise.  Exact for every finite input. */
+ *  a->b), 0 collinear, -1 clockwise.  Exact for every finite input, with
+ *  one exception: near-degenerate input is decided in exact arithmetic,
+ *  which allocates, and if that allocation fails the answer is 0 (the sign
+ *  under which the core neither accepts a triangle nor flips an edge, so a
+ *  failed decision never changes the topology). */
 int tdvcg_orient2d(const double a[2], const double b[2],
                    const double c[2]) TDVCG_NOEXCEPT;
 
 /** Exact sign of the in-circle test of d against the circle through a, b, c,
  *  which must be counter-clockwise: +1 d strictly inside, 0 on the circle
  *  (co-circular), -1 strictly outside.  For clockwise a, b, c the sign flips
- *  (the raw determinant's sign is returned).  Exact for every finite input. */
+ *  (the raw determinant's sign is returned).  Exact for every finite input,
+ *  with the exception of tdvcg_orient2d: 0 when the exact arithmetic of a
+ *  near-degenerate input cannot allocate. */
 int tdvcg_incircle(const double a[2], const double b[2], const double c[2],
                    const double d[2]) TDVCG_NOEXCEPT;
 
@@ -82,7 +89,9 @@ int tdvcg_incircle_naive(const double a[2], const double b[2],
  *             to the nearest double per coordinate.
  *  Errors: TDVCG_EINVAL (NULL or non-finite input), TDVCG_EDEGENERATE (the
  *  points are exactly collinear, or the centre is not representable as a
- *  finite double; the message says which).  out[2] untouched on failure. */
+ *  finite double; the message says which), TDVCG_ENOMEM (exact = 1: the
+ *  exact arithmetic could not allocate), TDVCG_EINTERNAL (an exception of
+ *  CGAL, kept in the message).  out[2] untouched on failure. */
 tdvcg_status tdvcg_circumcenter(const double a[2], const double b[2],
                                 const double c[2], int exact, double out[2],
                                 tdvcg_error *err) TDVCG_NOEXCEPT;
@@ -98,7 +107,10 @@ tdvcg_status tdvcg_circumcenter(const double a[2], const double b[2],
  *  CGAL's symbolic perturbation, which depends on the coordinates only, so
  *  the output is a function of xy alone.
  *  Errors: TDVCG_EINVAL (NULL, non-finite), TDVCG_EDEGENERATE (duplicate
- *  points, fewer than 3 points, all collinear), TDVCG_ECAPACITY. */
+ *  points, fewer than 3 points, all collinear), TDVCG_ECAPACITY,
+ *  TDVCG_ENOMEM (the triangulation could not allocate), TDVCG_EINTERNAL
+ *  (an exception of CGAL, kept in the message).  tri[] untouched on
+ *  failure. */
 tdvcg_status tdvcg_delaunay(size_t n, const double *xy, int32_t *tri,
                             size_t tri_cap, size_t *n_tri,
                             tdvcg_error *err) TDVCG_NOEXCEPT;
@@ -113,7 +125,9 @@ tdvcg_status tdvcg_delaunay(size_t n, const double *xy, int32_t *tri,
  *  damping >= 0; with damping = 0, A must have full column rank.
  *  Errors: TDVCG_EINVAL (bad sizes, index out of range, non-finite input,
  *  negative damping), TDVCG_ENOCONV (factorisation failed, or non-finite
- *  result).  x[n] untouched on failure. */
+ *  result), TDVCG_ENOMEM (the matrices or the factorisation could not
+ *  allocate), TDVCG_EINTERNAL (an exception of Eigen).  x[n] untouched on
+ *  failure. */
 tdvcg_status tdvcg_lsq_solve(int32_t m, int32_t n, size_t nnz,
                              const int32_t *rows, const int32_t *cols,
                              const double *vals, const double *b,
@@ -122,15 +136,21 @@ tdvcg_status tdvcg_lsq_solve(int32_t m, int32_t n, size_t nnz,
 
 /* ------------------------------------------------- cached SPD solver handle
  * tdvcg_spd is the one stateful object of the bridge, a deliberate extension
- * of "stateless" (STYLE §7): a multigrid hierarchy costs about ten CG
- * iterations to build, and was rebuilt on every call (75 % of the
- * flattening's time), while the flattening solves a slowly changing matrix
- * thousands of times.  The caller allocates the handle here, owns it, and frees it here
- * (nothing crosses the allocator line); all state lives in the handle, none
- * is global, so the bridge stays thread-safe with one handle per thread.
- * The handle keeps no pointer to caller memory between calls.  What it does
- * with a call (reuse or rebuild) depends only on the sequence of calls made
- * on it, so a repeated sequence gives bit-identical results.
+ * of "stateless" (STYLE §7): building a multigrid hierarchy costs about as
+ * much as ten CG iterations, and the flattening solves a slowly changing
+ * matrix thousands of times (the measurements behind this design:
+ * docs/solver.md).  The caller allocates the handle here, owns it, and
+ * frees it here (nothing crosses the allocator line); all state lives in
+ * the handle, none is global, so the bridge stays thread-safe with one
+ * handle per thread.  The handle keeps no pointer to caller memory between
+ * calls.  What it does with a call (reuse or rebuild) depends only on the
+ * sequence of calls made on it, so a repeated sequence gives bit-identical
+ * results.
+ * Memory: a call that builds a hierarchy allocates it (grids, Galerkin
+ * operators, the coarsest factorisation) and may fail with TDVCG_ENOMEM; a
+ * call that reuses one allocates nothing once the handle has solved a
+ * system of the same np and block count (its work vectors keep their
+ * capacity), so after the first call only the rebuilds below allocate.
  */
 typedef struct tdvcg_spd tdvcg_spd;
 
@@ -155,21 +175,23 @@ void tdvcg_spd_free(tdvcg_spd *s) TDVCG_NOEXCEPT;
  *  coarsest factorisation) is built from the K and xy of one call and then
  *  reused, as a preconditioner only: CG and the finest smoother always use
  *  the K of the call, so a stale hierarchy costs iterations, never
- *  accuracy.  It is rebuilt when np changes, every 32 solves, after a
- *  failed solve, and after a slow one (residual falling by less than 1/2
- *  per iteration and than the square root of the first solve's rate after
- *  the build), but not for a changed pattern alone: a Galerkin hierarchy
- *  of one SPD matrix preconditions a nearby one of another pattern as
- *  well (the flattening's T1 flips change a few rows in most time steps;
- *  rebuilding for them cost 20-30 % more time for 3-11 % fewer
- *  iterations at 10^3..10^4 cells, measured).  tdvcg_spd_setups counts the builds.
- *  Cost: O(np) per iteration; a build costs about ten iterations.
+ *  accuracy.  It is rebuilt (and memory allocated) at the first call, when
+ *  np changes, every 32 solves, after a failed solve, and after a slow one
+ *  (residual falling by less than 1/2 per iteration and than the square
+ *  root of the first solve's rate after the build), but not for a changed
+ *  pattern alone: a Galerkin hierarchy of one SPD matrix preconditions a
+ *  nearby one of another pattern as well (the flattening's T1 flips change
+ *  a few rows in most time steps; docs/solver.md).  A pattern of another
+ *  block count reallocates the work vectors.  tdvcg_spd_setups counts the
+ *  builds.  Cost: O(np) per iteration; a build costs about ten.
  *  Errors (x untouched): TDVCG_EINVAL (NULL, np < 1, a malformed or
  *  non-symmetric K, non-finite input or guess, rtol not in (0, 1),
  *  max_iter < 0; the handle is unchanged), TDVCG_EDEGENERATE (K, a coarse
  *  operator or the preconditioner found not positive definite),
  *  TDVCG_ENOCONV (max_iter iterations without reaching rtol, a non-finite
- *  result), TDVCG_ENOMEM. */
+ *  result), TDVCG_ENOMEM (a build or the work vectors could not allocate;
+ *  the hierarchy is rebuilt at the next call), TDVCG_EINTERNAL (an
+ *  exception of Eigen). */
 tdvcg_status tdvcg_spd_solve(tdvcg_spd *s, int32_t np, const int32_t *row_ptr,
                              const int32_t *cols, const double *vals,
                              const double *xy, const double *b, double *x,

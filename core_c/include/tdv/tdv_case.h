@@ -66,7 +66,9 @@ typedef struct tdv_case_result {
  *  on return) with the geometry table geo (the one of c->predicates: the
  *  caller fills it, tdv_geom_cgal), and record it in *r.  Errors: those of
  *  tdv_t1_stage (TDV_ENOCONV for a flip cycle, TDV_EDEGEN, TDV_ERANGE,
- *  TDV_EINVAL, with their messages), TDV_ENOMEM; *r holds nothing then.
+ *  TDV_EINVAL, with their messages), TDV_ENOMEM, TDV_EINTERNAL (more
+ *  flips than edges: a stage that broke its own rule); *r holds nothing
+ *  then.
  *  O(ne) plus the stage. */
 tdv_status tdv_case_run(tdv_case *c, const tdv_geom *geo, tdv_case_result *r, tdv_err *err);
 
@@ -87,7 +89,8 @@ void tdv_case_result_free(tdv_case_result *r);
  *  TDV_OK (whether or not lines failed: see out, whose detail names each
  *  failure), TDV_EIO (unreadable), TDV_EPARSE ("<path>:<line>: ..." for an
  *  unknown key, a malformed line, a repeated line, K < 1, a negative or
- *  non-finite number, no flips line), TDV_EINVAL (NULL).  O(file size). */
+ *  non-finite number, no flips line), TDV_EINVAL (NULL), TDV_ENOMEM.
+ *  O(file size). */
 tdv_status tdv_case_check_expected(const char *path, const tdv_case_result *r,
                                    tdv_kite_check *out, tdv_err *err);
 

@@ -18,7 +18,8 @@ typedef struct tdv_fields {
   double *Tp;  /* [nhe] passive tension */
 } tdv_fields;
 
-/** Allocate for nhe half-edges, all zero.  NULL on failure. */
+/** Allocate for nhe half-edges, all zero.  NULL on failure: TDV_EINVAL
+ *  (nhe < 0), TDV_ENOMEM. */
 tdv_fields *tdv_fields_alloc(tdv_idx nhe, tdv_err *err);
 
 /** Free; NULL is a no-op. */

@@ -35,7 +35,9 @@ tdv_status tdv_ltc_triangle(const double a[2], const double b[2],
                             tdv_ltc *out, tdv_err *err);
 
 /** LTC of every face of m into out[nf]; fails on the first degenerate face
- *  f, naming it, with out[0..f) written. */
+ *  f with the codes of tdv_ltc_triangle (TDV_EDEGEN, TDV_EINVAL), naming
+ *  it, with out[0..f) written.  TDV_EINVAL for a NULL mesh or output, or a
+ *  geo without orient2d. */
 tdv_status tdv_ltc_faces(const tdv_mesh *m, const tdv_geom *geo,
                          tdv_ltc *out /* [nf] */, tdv_err *err);
 

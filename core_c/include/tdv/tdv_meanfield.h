@@ -233,7 +233,8 @@ tdv_status tdv_meanfield_ensemble(const tdv_meanfield_scene *s, const double *t,
  *  tdv_meanfield_total_aspect (2 sigma^2: the paper's N_S / (4 sigma^2
  *  qbar* tau gamma*)), qbar*, gamma* the fixed point of eq:q_dot, N_S the
  *  [source] strength in the meanfield convention (0 without [source]).
- *  TDV_ENOCONV, TDV_EGSL, TDV_ENOMEM. */
+ *  TDV_ENOCONV, TDV_EGSL, TDV_ENOMEM, TDV_ERANGE (N* not finite, e.g. a
+ *  zero rate). */
 tdv_status tdv_meanfield_weak_source(const tdv_meanfield_scene *s, double *N_star, tdv_err *err);
 
 /** tdv_meanfield_ensemble when [ensemble] is present, else tdv_meanfield_ode. */
@@ -259,7 +260,8 @@ typedef struct tdv_meanfield_isogonal {
  *  renewal is the exact stationary law of tdv_meanfield_ensemble with
  *  [isogonal] (threshold, kicks and kite partners as there; kite_factor
  *  unused).  Any U in [0, iso_U] is legal for a checked scene.
- *  TDV_EINVAL (U out of the legal range), TDV_EGSL, TDV_ENOMEM.
+ *  TDV_EINVAL (U out of the legal range), TDV_EGSL, TDV_ENOMEM,
+ *  TDV_ERANGE (a non-finite steady state).
  *  O(quadrature + a 24 x 24 LU). */
 tdv_status tdv_meanfield_isogonal_steady(const tdv_meanfield_scene *s, double U,
                                          tdv_meanfield_isogonal *out, tdv_err *err);

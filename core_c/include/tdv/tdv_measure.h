@@ -38,7 +38,8 @@ typedef struct tdv_measure {
 typedef struct tdv_measure_ws tdv_measure_ws;
 
 /** Workspace for meshes of nv vertices, ne edges, nf faces (sizes never
- *  change: flips keep them).  NULL on failure. */
+ *  change: flips keep them).  NULL on failure: TDV_EINVAL (a count < 1),
+ *  TDV_ENOMEM. */
 tdv_measure_ws *tdv_measure_ws_alloc(tdv_idx nv, tdv_idx ne, tdv_idx nf, tdv_err *err);
 
 /** Free; NULL is a no-op. */
@@ -46,9 +47,11 @@ void tdv_measure_ws_free(tdv_measure_ws *ws);
 
 /** Measure m with cell vertices cc[2nf] (tdv_voronoi_vertices).  The first
  *  call, or any call with set_reference = 1, makes this frame the reference
- *  of elongation and aspect_ratio.  Errors: TDV_EDEGEN (a degenerate face,
- *  named), TDV_EDEGEN when fewer than 2 cells or the patch has zero spread,
- *  TDV_ERANGE for a non-finite value.  O(nf + nv log nv). */
+ *  of elongation and aspect_ratio.  Errors: TDV_EINVAL (ws sized for
+ *  another mesh; a non-finite position, from tdv_ltc_faces), TDV_EDEGEN (a
+ *  degenerate face, named), TDV_EDEGEN when fewer than 2 cells, the patch
+ *  has zero spread or the reference second moment is singular, TDV_ERANGE
+ *  for a non-finite value.  O(nf + nv log nv). */
 tdv_status tdv_measure_take(tdv_measure_ws *ws, const tdv_mesh *m, const tdv_geom *geo,
                             const double *cc /* [2nf] */, int set_reference,
                             tdv_measure *out, tdv_err *err);

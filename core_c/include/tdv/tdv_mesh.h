@@ -65,7 +65,7 @@ static inline int tdv_mesh_vertex_boundary(const tdv_mesh *m, tdv_idx v) {
 tdv_mesh *tdv_mesh_alloc(tdv_idx nv, const double *xy /* [2nv] */, tdv_idx nf,
                          const tdv_idx *tri /* [3nf] */, tdv_err *err);
 
-/** Deep copy; NULL on allocation failure. */
+/** Deep copy; NULL on failure: TDV_EINVAL (NULL m), TDV_ENOMEM. */
 tdv_mesh *tdv_mesh_clone(const tdv_mesh *m, tdv_err *err);
 
 /** Free; NULL is a no-op. */

@@ -63,7 +63,8 @@ void tdv_render_viridis(double t, double rgb[3]);
 /** Draw the cells of m (cell vertices cc[2 nf]) coloured by the mean of
  *  face_q[nf] over each cell's faces, the triangulation over them, the
  *  colour bar and o->title (NULL o: defaults), and write a PNG to path.
- *  Background white.  Errors: those of tdv_render_layout, TDV_ERANGE (a
+ *  Background white.  Errors: those of tdv_render_layout, TDV_EINVAL (a
+ *  NULL path or face_q), TDV_ERANGE (a
  *  non-finite q, named), TDV_ENOMEM, TDV_EIO (cairo could not write the
  *  file, e.g. a missing folder).  O(nv + ne) plus the pixels. */
 tdv_status tdv_render_cells_png(const char *path, const tdv_mesh *m,

@@ -47,22 +47,35 @@ typedef struct tdv_sim_row {
 } tdv_sim_row;
 
 /** Build the initial condition of scene sc (already finished) with the
- *  geometry table geo (kept by pointer: it must outlive the sim).  Errors of
- *  the initial condition are reported as they come (TDV_EDEGEN, TDV_EIO,
- *  TDV_EPARSE for a bad mesh file...).  NULL on failure. */
+ *  geometry table geo (kept by pointer: it must outlive the sim), its
+ *  tensions, its ring and every workspace.  NULL on failure, with err
+ *  filled: the codes of the initial condition as they come (tdv_init_build:
+ *  TDV_EINVAL, TDV_EDEGEN, TDV_ERANGE, TDV_EBRIDGE; tdv_mesh_io_read for
+ *  kind = file: TDV_EIO, TDV_EPARSE), TDV_EINVAL (options the stages
+ *  refuse), TDV_ENOMEM. */
 tdv_sim *tdv_sim_alloc(const tdv_scene *sc, const tdv_geom *geo, tdv_err *err);
 
 /** Free; NULL is a no-op. */
 void tdv_sim_free(tdv_sim *s);
 
 /** Advance one step of dt.  On failure the message names the stage
- *  ("step 123 flatten: ...") and the ids, and the state is restored to the
- *  one before the step. */
+ *  ("step 123 flatten: ...") and the ids, and the state (positions,
+ *  tensions, topology, ring) is restored to the one before the step.
+ *  Codes, by stage: tension TDV_ERANGE (a non-finite rate or tension),
+ *  TDV_EDEGEN (a source on a degenerate edge); flatten
+ *  TDV_ENOCONV (no convergence), TDV_EDEGEN (a zero-length edge, a system
+ *  not positive definite, or a face inverted or flat after it, named),
+ *  TDV_EBRIDGE, TDV_ENOMEM (the bridge's solver); relax TDV_ERANGE; t1
+ *  TDV_ENOCONV (a flip cycle), TDV_EDEGEN (a flat kite face), TDV_ERANGE;
+ *  gauge TDV_EDEGEN, TDV_ERANGE; TDV_EINVAL for inconsistent inputs in any
+ *  stage. */
 tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err);
 
 /** Measure the current state into *row (the first call also fixes the
  *  reference frame of elongation and aspect_ratio).  Resets the per-row
- *  counters (t1_rate, t1_refused). */
+ *  counters (t1_rate, t1_refused).  Errors: those of tdv_voronoi_vertices
+ *  (TDV_EDEGEN, TDV_EINVAL, naming the face) and tdv_measure_take
+ *  (TDV_EDEGEN, TDV_ERANGE); the counters are then not reset. */
 tdv_status tdv_sim_measure(tdv_sim *s, tdv_sim_row *row, tdv_err *err);
 
 /** The stages of a step, in their order (PAPER: alg:tissue-sim). */

@@ -54,8 +54,8 @@
 /* Default largest forcing term (relative residual) of a multigrid solve;
  * see forcing_term.  From a warm start after a time step (max |grad| ~
  * 1e-2 Lbar) the first Newton step leaves ~1e-2 of the gradient through
- * the nonlinearity alone, so solving it further is wasted, and 0.1 would
- * cost an extra solve (measured). */
+ * the nonlinearity alone, so solving it further is wasted, and 0.1 costs
+ * an extra solve (docs/solver.md). */
 #define FLATTEN_FORCING 1e-2
 
 /* Default CG iterations per multigrid solve: 2-10 are typical, so 200 only
@@ -583,20 +583,17 @@ static tdv_flatten_report make_report(const tdv_flatten_ws *ws, double E,
 /* The relative residual asked of a multigrid solve at an iterate of
  * max |grad| = gmax.  A Newton step solved to relative residual eta leaves
  * a gradient of about eta gmax + C gmax^2 / Lbar, the second term from the
- * nonlinearity; on the flattening's problems C ~ 0.3..10 (measured after
- * time steps: 4.4e-2 -> 6.7e-4 -> 6.5e-6 -> 1.4e-10 at Lbar ~ 1), so
+ * nonlinearity; on the flattening's problems C ~ 0.3..10 (docs/solver.md),
+ * so
  *     eta = FLATTEN_NEWTON_C gmax / Lbar
  * keeps the convergence quadratic while solving little further than the
- * nonlinearity lets the step get; 3 rather than 10 saves a fourth solve in
- * one step of ten at 1.5e3 cells, and 1e-2 for opt->forcing, the cap that
- * the first step of a time step meets, beats 3e-3 and 1e-3 (measured at
- * 10^3, 1.5e3 and 10^4 cells).  Nor further than the stop test needs: eta
- * >= FLATTEN_FORCING_MARGIN target / gmax (a 2-norm residual that small
- * leaves a max-norm gradient below the target with a factor ~3..20 to
- * spare, measured).  Against Eisenstat-Walker's choice 0.9 (|g_k| /
- * |g_{k-1}|)^2, which reads the previous step's linear residual as
- * nonlinearity, this saves ~20 % of the CG iterations (measured: 6.0
- * instead of 7.9 a solve at 10^4 cells, the same number of solves). */
+ * nonlinearity lets the step get; 1e-2 caps it (opt->forcing, which the
+ * first step of a time step meets).  Nor further than the stop test
+ * needs: eta >= FLATTEN_FORCING_MARGIN target / gmax (a 2-norm residual
+ * that small leaves a max-norm gradient below the target with room to
+ * spare).  Unlike Eisenstat-Walker's choice 0.9 (|g_k| / |g_{k-1}|)^2, it
+ * does not read the previous step's linear residual as nonlinearity, and
+ * needs fewer CG iterations for the same solves (docs/solver.md). */
 #define FLATTEN_NEWTON_C 3.0
 #define FLATTEN_FORCING_MARGIN 0.5
 static double forcing_term(const tdv_flatten_opts *o, double target, double gmax,
