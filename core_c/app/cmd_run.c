@@ -191,7 +191,7 @@ static void report_state(const run_files *rf, const run_outcome *out) {
           "tdv run: to keep it as a regression case of the T1 stage:\n"
           "  mkdir -p CASE && cp %s/final.mesh CASE/ && tdv case CASE\n"
           "  (prints what one T1 stage does on it; CASE/expected.txt then checks it: "
-          "cases/README.md)\n",
+          "cases/t1/README.md)\n",
           out->good_steps, rf->dir, rf->dir);
 }
 

@@ -230,16 +230,7 @@ struct stepper {
 };
 
 inline tdv_scene lattice_scene(int nx, int ny, double shear, int seed) {
-  tdv_scene sc = tdv_scene_default();
-  sc.seed = seed;
-  sc.initial_kind = TDV_INITIAL_LATTICE;
-  sc.nx = nx;
-  sc.ny = ny;
-  sc.shear = shear;
-  sc.pictures = 0;
-  tdv_err err{};
-  REQUIRE(tdv_scene_finish(&sc, &err) == TDV_OK);
-  return sc;
+  return tdvt::patch_scene(TDV_INITIAL_LATTICE, nx, ny, shear, seed);
 }
 
 // The initial mesh and tensions of scene sc, as tdv_sim builds them.

@@ -66,18 +66,7 @@ std::map<std::string, std::vector<double>> read_series(const std::string &path) 
 
 using tdvt::sim_ptr;
 
-tdv_scene small_scene(int kind) {
-  tdv_scene sc = tdv_scene_default();
-  sc.seed = 5;
-  sc.initial_kind = kind;
-  sc.nx = 16;
-  sc.ny = 12;
-  sc.shear = 0.3;
-  sc.pictures = 0;
-  tdv_err err{};
-  REQUIRE(tdv_scene_finish(&sc, &err) == TDV_OK);
-  return sc;
-}
+tdv_scene small_scene(int kind) { return tdvt::patch_scene(kind, 16, 12, 0.3, 5); }
 
 } // namespace
 

@@ -3,6 +3,8 @@
  */
 #include "mesh_fixtures.h"
 
+#include <catch2/catch.hpp>
+
 #include <cmath>
 #include <cstring>
 
@@ -90,6 +92,19 @@ std::vector<unsigned char> ring_of(const tdv_mesh *m) {
   std::vector<unsigned char> ring((size_t)m->nf);
   tdv_tension_ring(m, ring.data());
   return ring;
+}
+
+tdv_scene patch_scene(int kind, int nx, int ny, double shear, int seed) {
+  tdv_scene sc = tdv_scene_default();
+  sc.seed = seed;
+  sc.initial_kind = kind;
+  sc.nx = nx;
+  sc.ny = ny;
+  sc.shear = shear;
+  sc.pictures = 0;
+  tdv_err err{};
+  REQUIRE(tdv_scene_finish(&sc, &err) == TDV_OK);
+  return sc;
 }
 
 } // namespace tdvt

@@ -13,6 +13,7 @@
 extern "C" {
 #include "tdv/tdv_geom.h"
 #include "tdv/tdv_mesh.h"
+#include "tdv/tdv_scene.h"
 }
 #include "owners.h"
 
@@ -54,6 +55,10 @@ tdv_geom exact_geom();
 
 /** The plain-double table: naive predicates, double constructions. */
 tdv_geom naive_geom();
+
+/** A finished run scene of the defaults with these initial-condition keys
+ *  and no pictures (REQUIREs that it finishes). */
+tdv_scene patch_scene(int kind, int nx, int ny, double shear, int seed);
 
 /** The homeostatic boundary ring of m's current topology
  *  (tdv_tension_ring): [nf], 1 for a face touching the boundary. */

@@ -64,16 +64,7 @@ int exhaust(const std::function<bool(tdv_err *)> &make) {
   return count;
 }
 
-tdv_scene small_scene(int kind) {
-  tdv_scene sc = tdv_scene_default();
-  sc.seed = 1;
-  sc.initial_kind = kind;
-  sc.nx = 8;
-  sc.ny = 6;
-  tdv_err err{};
-  REQUIRE(tdv_scene_finish(&sc, &err) == TDV_OK);
-  return sc;
-}
+tdv_scene small_scene(int kind) { return tdvt::patch_scene(kind, 8, 6, 0.2, 1); }
 
 } // namespace
 
