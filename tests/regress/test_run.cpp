@@ -116,7 +116,7 @@ TEST_CASE("the static boundary ring keeps its t = 0 faces; the dynamic one follo
           "[regress][run]") {
   // [passive] ring = static fixes the homeostatic faces at t = 0 by face id
   // (face ids survive flips; reference §6.3); dynamic recomputes "faces
-  // touching a boundary vertex" before every feedback step.  On a sheared
+  // touching a boundary vertex" after every step's T1s.  On a sheared
   // lattice, flips next to the boundary change which faces touch it, so the
   // two rules part: the static ring must still be the t = 0 set while the
   // topology's own ring differs from it.
@@ -136,15 +136,9 @@ TEST_CASE("the static boundary ring keeps its t = 0 faces; the dynamic one follo
     const unsigned char *used = tdv_sim_ring(sim.get());
     const std::vector<unsigned char> ring(used, used + m->nf);
     if (mode == TDV_RING_STATIC) CHECK(ring == ring0);
-    // The dynamic ring was taken before the last step's T1 stage; one more
-    // step with no flip would make them equal, so compare what it promises:
-    // it is the rule applied to the topology at the start of that step.
-    if (mode == TDV_RING_DYNAMIC) {
-      tdv_idx nflips = 0;
-      (void)tdv_sim_last_flips(sim.get(), &nflips);
-      if (nflips == 0) CHECK(ring == now);
-      CHECK(ring != ring0);
-    }
+    // The dynamic ring is retaken at the end of every step: the rule
+    // applied to the current topology, which the next step uses.
+    if (mode == TDV_RING_DYNAMIC) CHECK(ring == now);
   }
 }
 
@@ -193,6 +187,27 @@ TEST_CASE("a sheared lattice flows by T1s until its nematic order is spent", "[r
     double late_max = 0;
     for (size_t k = 5; k < t.size(); k++) late_max = std::max(late_max, el[k]);
     CHECK(late_max < el[5] + 0.03);     // and then the flow stalls
+    // The first T1s flip edges along the stretch axis x (their axes'
+    // <cos 2 theta> near 1), and the flips spend the order: by 2.5 tau
+    // their axes are spread (measured: 0.951, 0.952 in the first row,
+    // |t1_Ny| <= 0.02 there; 0.067, -0.038 in the last).
+    const auto &tx = s.at("t1_Nx"), &ty = s.at("t1_Ny");
+    CHECK(tx[0] == 0.0);                // no flip before row 0
+    CHECK(tx[1] > 0.9);
+    CHECK(std::fabs(ty[1]) < 0.1);
+    CHECK(std::fabs(tx[10]) < 0.25);
+    // The patch at t = 0: a lattice's corners are 60 degrees; every face at
+    // the boundary is in the (static) ring; no T1 cycle has ended yet.
+    CHECK(s.at("boundary_angle")[0] == Approx(M_PI / 3).epsilon(1e-15));
+    CHECK(s.at("boundary_active")[0] == 0.0);
+    CHECK(s.at("t1_cycles")[0] == 0.0);
+    CHECK(s.at("q_reset")[0] == 0.0);
+    // The static ring keeps its share; cycles end, and their minima lie
+    // below the mean q (they are each cycle's lowest value).
+    CHECK(s.at("ring_fraction")[10] == s.at("ring_fraction")[0]);
+    CHECK(s.at("t1_cycles")[10] > 500);  // measured 2441, 2453
+    CHECK(s.at("q_reset")[10] > 0.0);
+    CHECK(s.at("q_reset")[10] < s.at("q")[10]);  // 0.342 < 0.402, 0.355 < 0.417
   }
 }
 

@@ -41,6 +41,11 @@ tdv_status tdv_ltc_triangle(const double a[2], const double b[2],
 tdv_status tdv_ltc_faces(const tdv_mesh *m, const tdv_geom *geo,
                          tdv_ltc *out /* [nf] */, tdv_err *err);
 
+/** tdv_ltc_faces with only q computed (bit-identical to its q; psi, phi and
+ *  max_angle set to 0), for callers that need q every step: no atan2. */
+tdv_status tdv_ltc_faces_q(const tdv_mesh *m, const tdv_geom *geo,
+                           tdv_ltc *out /* [nf] */, tdv_err *err);
+
 /** Averages over the n triangles of l[n] for which mask is NULL or
  *  mask[i] != 0: qbar = <q>, N = |<e^{2i phi}>| (unweighted nematic order),
  *  Q = |<q e^{2i phi}>| (weighted), theta = arg<e^{2i phi}> / 2 in [0, pi)

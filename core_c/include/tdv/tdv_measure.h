@@ -17,7 +17,12 @@
  *               carries the reference patch onto the current one (1 at t = 0,
  *               comparable with the eigenvalue ratio of the mean-field U);
  *  bowties      interior edges with negative signed interface length,
- *               decided exactly: strictly positive in-circle sign (geo).
+ *               decided exactly: strictly positive in-circle sign (geo);
+ *  and, of the tension patch itself (tdv_measure_patch, docs/free_patch.md),
+ *  its boundary perimeter, isoperimetric ratio, the share of its faces in
+ *  the homeostatic ring, the active faces at its boundary, the boundary
+ *  edges whose cell vertex lies outside the patch and the mean corner angle
+ *  at the boundary vertices.
  * Does not decide anything; does not print.
  */
 #ifndef TDV_MEASURE_H
@@ -55,6 +60,34 @@ void tdv_measure_ws_free(tdv_measure_ws *ws);
 tdv_status tdv_measure_take(tdv_measure_ws *ws, const tdv_mesh *m, const tdv_geom *geo,
                             const double *cc /* [2nf] */, int set_reference,
                             tdv_measure *out, tdv_err *err);
+
+/** The shape of the tension patch and of its homeostatic ring. */
+typedef struct tdv_patch_shape {
+  double perimeter;       /* sum of the boundary edge lengths, tension space */
+  double isoperimetric;   /* 4 pi A / perimeter^2, A the total face area: 1 for
+                             a disk, pi / 4 for a square */
+  double ring_fraction;   /* faces with ring[f] = 1, over all faces */
+  double boundary_active; /* faces with a boundary vertex and ring[f] = 0, over
+                             the faces with a boundary vertex */
+  double boundary_obtuse; /* boundary edges whose face has an angle > pi/2
+                             opposite them (the face's circumcentre, a cell
+                             vertex, lies beyond the edge: one-sided interface
+                             length < 0, tdv_voronoi_interface_length), over
+                             all boundary edges */
+  double boundary_angle;  /* mean angle of the triangle corners at the boundary
+                             vertices, pi (nb - 2) / corners: the outline's
+                             interior angles sum to pi (nb - 2) for nb boundary
+                             vertices, so this is topological; pi / 3 on every
+                             lattice patch, below it when the boundary vertices
+                             hold more corners than equilateral triangles fit */
+} tdv_patch_shape;
+
+/** The patch shape of m with the ring flags ring[nf] (1 = homeostatic).
+ *  Sums in index order (faces, then edges).  Errors: TDV_EINVAL (NULL
+ *  argument), TDV_EDEGEN (no boundary edge, or a total area <= 0),
+ *  TDV_ERANGE (a non-finite value).  *out untouched on failure.  O(nv + ne). */
+tdv_status tdv_measure_patch(const tdv_mesh *m, const unsigned char *ring /* [nf] */,
+                             tdv_patch_shape *out, tdv_err *err);
 
 /** The LTC of every face from the last tdv_measure_take (length nf), e.g.
  *  for colouring pictures. */

@@ -44,6 +44,19 @@ typedef struct tdv_sim_row {
   double flatten_residual; /* RMS edge residual of the last flattening */
   int flatten_iterations;  /* its Newton solves */
   tdv_idx t1_refused;      /* flips the mesh refused since the previous row */
+  /* the tension patch (tdv_measure_patch, docs/free_patch.md) */
+  double perimeter;        /* boundary perimeter, tension space */
+  double isoperimetric;    /* 4 pi A / perimeter^2 */
+  double ring_fraction;    /* faces in the homeostatic ring */
+  double boundary_active;  /* faces at the boundary outside the ring */
+  double boundary_obtuse;  /* boundary edges with their cell vertex outside */
+  double boundary_angle;   /* mean corner angle at the boundary vertices */
+  /* T1 cycles (tdv_cycles.h, docs/meanfield.md §7) */
+  int64_t t1_cycles;       /* completed since t = 0 */
+  double q_reset;          /* mean of their minimum q (0 while none) */
+  /* axes of the flipped edges since the previous row (before the flip,
+     tension space): <cos 2 theta>, <sin 2 theta>; 0 without flips */
+  double t1_Nx, t1_Ny;
 } tdv_sim_row;
 
 /** Build the initial condition of scene sc (already finished) with the
@@ -104,9 +117,9 @@ const tdv_idx *tdv_sim_last_flips(const tdv_sim *s, tdv_idx *n);
 const tdv_mesh *tdv_sim_mesh(const tdv_sim *s);
 const tdv_fields *tdv_sim_fields(const tdv_sim *s);
 
-/** The homeostatic boundary ring ([nf], 1 = in the ring) that the last
- *  step used: fixed at t = 0 ([passive] ring = static) or the faces
- *  touching the boundary then (dynamic). */
+/** The homeostatic boundary ring ([nf], 1 = in the ring) that the next
+ *  step uses: fixed at t = 0 ([passive] ring = static) or the faces
+ *  touching the boundary of the current topology (dynamic). */
 const unsigned char *tdv_sim_ring(const tdv_sim *s);
 
 /** Cell vertices (circumcentres, [2nf]) and face LTCs ([nf]) of the state

@@ -10,7 +10,9 @@
 
 #include "internal.h"
 #include "tdv/tdv_measure.h"
+#include "tdv/tdv_gauge.h"
 #include "tdv/tdv_t1.h"
+#include "tdv/tdv_tension.h"
 #include "tdv/tdv_voronoi.h"
 
 /* The reference's box measure: 80th minus 20th percentile (reference §7). */
@@ -182,4 +184,51 @@ tdv_status tdv_measure_take(tdv_measure_ws *ws, const tdv_mesh *m, const tdv_geo
   }
   out->bowties = bowties;
   return shape(ws, ncell, set_reference, out, err);
+}
+
+tdv_status tdv_measure_patch(const tdv_mesh *m, const unsigned char *ring, tdv_patch_shape *out,
+                             tdv_err *err) {
+  const double pi = 3.14159265358979323846;
+  double perimeter = 0, area;
+  tdv_idx f, e, v, in_ring = 0, at_boundary = 0, active_at_boundary = 0, nb = 0, obtuse = 0;
+  int64_t corners = 0;
+  tdv_patch_shape p;
+  if (!m || !ring || !out) return TDV_FAIL(err, TDV_EINVAL, "measure: NULL mesh, ring or output");
+  for (f = 0; f < m->nf; f++) {
+    const int touches = tdv_tension_face_homeostatic(m, f);
+    in_ring += ring[f] != 0;
+    at_boundary += touches;
+    active_at_boundary += touches && !ring[f];
+  }
+  /* The corners at boundary vertex v: its faces, counter-clockwise from its
+     boundary half-edge (face TDV_NONE) until the fan reaches the boundary
+     again. */
+  for (v = 0; v < m->nv; v++) {
+    tdv_idx h;
+    if (!tdv_mesh_vertex_boundary(m, v)) continue;
+    for (h = m->he_prev[m->vert_he[v]] ^ 1; m->he_face[h] != TDV_NONE; h = m->he_prev[h] ^ 1)
+      corners++;
+  }
+  for (e = 0; e < m->ne; e++) {
+    if (tdv_mesh_edge_interior(m, e)) continue;
+    nb++;
+    perimeter += tdv_mesh_edge_length(m, e);
+    /* one-sided: (|e| / 2) cot of the angle opposite e in its one face */
+    obtuse += tdv_voronoi_interface_length(m, e) < 0;
+  }
+  area = tdv_gauge_total_area(m, m->x, m->y);
+  if (nb == 0 || !(area > 0) || !(perimeter > 0))
+    return TDV_FAIL(err, TDV_EDEGEN, "measure: patch without boundary or area (%d boundary "
+                    "edges, perimeter %g, area %g)", nb, perimeter, area);
+  p.perimeter = perimeter;
+  p.isoperimetric = 4 * pi * area / (perimeter * perimeter);
+  p.ring_fraction = (double)in_ring / m->nf;
+  p.boundary_active = at_boundary ? (double)active_at_boundary / at_boundary : 0.0;
+  p.boundary_obtuse = (double)obtuse / nb;
+  p.boundary_angle = pi * (nb - 2) / (double)corners;
+  if (!isfinite(p.perimeter) || !isfinite(p.isoperimetric))
+    return TDV_FAIL(err, TDV_ERANGE, "measure: non-finite patch perimeter %g or area %g",
+                    perimeter, area);
+  *out = p;
+  return TDV_OK;
 }

@@ -13,6 +13,7 @@
 #include <gsl/gsl_rng.h>
 
 #include "internal.h"
+#include "tdv/tdv_cycles.h"
 #include "tdv/tdv_flatten.h"
 #include "tdv/tdv_gauge.h"
 #include "tdv/tdv_init.h"
@@ -32,6 +33,7 @@ struct tdv_sim {
   tdv_fields *fields, *backup_fields;
 
   unsigned char *ring;         /* [nf] homeostatic boundary ring ([passive] ring) */
+  tdv_cycles *cycles;          /* T1 cycles of the faces: the run's q0 */
   tdv_tension_opts tension;
   tdv_flatten_opts flatten;
   tdv_flatten_ws *flatten_ws;
@@ -49,6 +51,8 @@ struct tdv_sim {
 
   int64_t step;
   int64_t t1_total, t1_since_row, refused_since_row, step_at_row;
+  double t1_cos_sum, t1_sin_sum; /* cos, sin 2 theta of the listed flips since the row */
+  int64_t t1_axes;              /* how many */
   int measured;
 };
 
@@ -105,6 +109,8 @@ static tdv_status build_initial(tdv_sim *s, tdv_err *err) {
     s->ring = faces.ring;
     faces.ring = NULL;
     tdv_mesh_io_faces_free(&faces);
+    /* a dynamic ring is the current topology's, whatever the file holds */
+    if (st == TDV_OK && sc->ring == TDV_RING_DYNAMIC) tdv_tension_ring(s->mesh, s->ring);
     return st;
   }
   {
@@ -137,6 +143,7 @@ static tdv_status alloc_workspaces(tdv_sim *s, tdv_err *err) {
   s->flatten_ws = tdv_flatten_ws_alloc(m->nv, m->ne, m->nf, err);
   s->measure = tdv_measure_ws_alloc(m->nv, m->ne, m->nf, err);
   s->t1_ws = tdv_t1_ws_alloc(m->ne, err);
+  s->cycles = tdv_cycles_alloc(m->nf, err);
   s->lbar = tdvi_calloc((size_t)m->ne, sizeof *s->lbar, "flattening targets", err);
   s->last_flip = tdvi_calloc((size_t)m->ne, sizeof *s->last_flip, "T1 refractory clock", err);
   s->cc = tdvi_calloc(2 * (size_t)m->nf, sizeof *s->cc, "cell vertices", err);
@@ -144,7 +151,7 @@ static tdv_status alloc_workspaces(tdv_sim *s, tdv_err *err) {
      keeps the first flipped_cap flips. */
   s->flipped_cap = m->ne;
   s->flipped = tdvi_calloc((size_t)s->flipped_cap, sizeof *s->flipped, "flip list", err);
-  if (!s->backup_fields || !s->flatten_ws || !s->measure || !s->t1_ws || !s->lbar ||
+  if (!s->backup_fields || !s->flatten_ws || !s->measure || !s->t1_ws || !s->cycles || !s->lbar ||
       !s->last_flip || !s->cc || !s->flipped)
     return TDV_ENOMEM;
   for (e = 0; e < m->ne; e++) s->last_flip[e] = INT64_MIN;
@@ -187,6 +194,7 @@ void tdv_sim_free(tdv_sim *s) {
   tdv_flatten_ws_free(s->flatten_ws);
   tdv_measure_ws_free(s->measure);
   tdv_t1_ws_free(s->t1_ws);
+  tdv_cycles_free(s->cycles);
   free(s->lbar);
   free(s->last_flip);
   free(s->cc);
@@ -226,6 +234,23 @@ static tdv_status check_orientation(const tdv_sim *s, tdv_err *err) {
   return TDV_OK;
 }
 
+/* Add the axes of the edges flipped in this step to the row's sums: the
+   edge as it was before the flip (its endpoints in the topology of the
+   step's start, which only the T1 stage changes), at the current positions.
+   An edge flipped twice in one stage counts its first kite twice. */
+static void add_flip_axes(tdv_sim *s) {
+  tdv_idx n, i;
+  const tdv_idx *fl = tdv_sim_last_flips(s, &n);
+  for (i = 0; i < n; i++) {
+    const tdv_idx a = s->backup->he_orig[2 * fl[i]], b = s->backup->he_orig[2 * fl[i] + 1];
+    const double dx = s->mesh->x[b] - s->mesh->x[a], dy = s->mesh->y[b] - s->mesh->y[a];
+    const double l2 = dx * dx + dy * dy;
+    s->t1_cos_sum += (dx * dx - dy * dy) / l2;
+    s->t1_sin_sum += 2 * dx * dy / l2;
+  }
+  s->t1_axes += n;
+}
+
 /* Prefix the message of a failed stage with the step and the stage name. */
 static tdv_status stage_failed(tdv_sim *s, const char *stage, tdv_status st, tdv_err *err) {
   if (err) {
@@ -256,11 +281,9 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
 
   enter_stage(s, TDV_STAGE_TENSION);
   /* 1. Feedback on each triangle's own half-edge tensions (eq:tension-dyn);
-        the boundary ring is homeostatic.  A dynamic ring follows the
-        topology; the static one (the reference's) was fixed at t = 0.  The
-        ring changes only through the T1 stage, so a failed step leaves a
-        dynamic ring that the next step recomputes identically. */
-  if (s->scene.ring == TDV_RING_DYNAMIC) tdv_tension_ring(s->mesh, s->ring);
+        the boundary ring is homeostatic.  The static ring (the
+        reference's) was fixed at t = 0; a dynamic one is the faces touching
+        the boundary of the topology the previous step left. */
   st = tdv_tension_step(s->mesh, s->fields, s->ring, &s->tension, err);
   if (st != TDV_OK) return stage_failed(s, "tension", st, err);
   /* 2. Flattening: positions fit the mean of the two half-edge targets. */
@@ -289,20 +312,29 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
   enter_stage(s, TDV_STAGE_GAUGE);
   st = tdv_gauge_apply(s->mesh, s->backup->x, s->backup->y, &map, err);
   if (st != TDV_OK) return stage_failed(s, "gauge", st, err);
+  /* The faces this step's flips recreated end one T1 cycle and start the
+     next; the last thing that can fail, so a failure leaves the ring and
+     the cycles as they were. */
+  st = tdv_cycles_step(s->cycles, s->backup, s->mesh, s->geo, err);
+  if (st != TDV_OK) return stage_failed(s, "cycles", st, err);
+  if (s->scene.ring == TDV_RING_DYNAMIC) tdv_tension_ring(s->mesh, s->ring);
 
   enter_stage(s, TDV_STAGE_DONE);
   s->step++;
   s->t1_total += t1.flips;
   s->t1_since_row += t1.flips;
   s->refused_since_row += t1.refused;
+  add_flip_axes(s);
   return TDV_OK;
 }
 
 tdv_status tdv_sim_measure(tdv_sim *s, tdv_sim_row *row, tdv_err *err) {
   tdv_measure ms;
+  tdv_patch_shape patch;
   tdv_status st = tdv_voronoi_vertices(s->mesh, s->geo, s->cc, err);
   double interval;
   if (st == TDV_OK) st = tdv_measure_take(s->measure, s->mesh, s->geo, s->cc, !s->measured, &ms, err);
+  if (st == TDV_OK) st = tdv_measure_patch(s->mesh, s->ring, &patch, err);
   if (st != TDV_OK) return st;
   interval = (double)(s->step - s->step_at_row) * s->scene.dt;
   memset(row, 0, sizeof *row);
@@ -321,6 +353,19 @@ tdv_status tdv_sim_measure(tdv_sim *s, tdv_sim_row *row, tdv_err *err) {
   row->flatten_residual = s->flatten_report.rms_edge;
   row->flatten_iterations = s->flatten_report.iterations;
   row->t1_refused = (tdv_idx)s->refused_since_row;
+  row->perimeter = patch.perimeter;
+  row->isoperimetric = patch.isoperimetric;
+  row->ring_fraction = patch.ring_fraction;
+  row->boundary_active = patch.boundary_active;
+  row->boundary_obtuse = patch.boundary_obtuse;
+  row->boundary_angle = patch.boundary_angle;
+  tdv_cycles_result(s->cycles, &row->t1_cycles, &row->q_reset);
+  if (s->t1_axes > 0) {
+    row->t1_Nx = s->t1_cos_sum / (double)s->t1_axes;
+    row->t1_Ny = s->t1_sin_sum / (double)s->t1_axes;
+  }
+  s->t1_cos_sum = s->t1_sin_sum = 0;
+  s->t1_axes = 0;
   s->t1_since_row = 0;
   s->refused_since_row = 0;
   s->step_at_row = s->step;
@@ -330,14 +375,19 @@ tdv_status tdv_sim_measure(tdv_sim *s, tdv_sim_row *row, tdv_err *err) {
 
 const char *tdv_sim_row_header(void) {
   return "step,t,cells,t1_total,t1_rate,q,N,Q,theta,elongation,aspect_ratio,bowties,"
-         "flatten_residual,flatten_iterations,t1_refused";
+         "flatten_residual,flatten_iterations,t1_refused,perimeter,isoperimetric,ring_fraction,"
+         "boundary_active,boundary_obtuse,boundary_angle,t1_cycles,q_reset,t1_Nx,t1_Ny";
 }
 
 tdv_status tdv_sim_row_write(FILE *out, const tdv_sim_row *r, tdv_err *err) {
-  int n = fprintf(out, "%lld,%.17g,%d,%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%d,%d\n",
+  int n = fprintf(out,
+                  "%lld,%.17g,%d,%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%d,%d,"
+                  "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%lld,%.17g,%.17g,%.17g\n",
                   (long long)r->step, r->t, r->cells, (long long)r->t1_total, r->t1_rate, r->q,
                   r->N, r->Q, r->theta, r->elongation, r->aspect_ratio, r->bowties,
-                  r->flatten_residual, r->flatten_iterations, r->t1_refused);
+                  r->flatten_residual, r->flatten_iterations, r->t1_refused, r->perimeter,
+                  r->isoperimetric, r->ring_fraction, r->boundary_active, r->boundary_obtuse,
+                  r->boundary_angle, (long long)r->t1_cycles, r->q_reset, r->t1_Nx, r->t1_Ny);
   if (n < 0) return TDV_FAIL(err, TDV_EIO, "series: write failed");
   return TDV_OK;
 }

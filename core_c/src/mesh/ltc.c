@@ -120,18 +120,17 @@ static void hexanematic(double e[3][2], double tf[2][2], int sorted[3]) {
  * longest, 0 when it is shortest (DESIGN §4, reference §7).  The edge
  * scaling keeps |A|, |B| < 4, so the cube neither overflows nor, for q
  * above LTC_Q_ROUNDOFF, underflows. */
-static void shape_from_matrix(double tf[2][2], tdv_ltc *out) {
+static void shape_from_matrix(double tf[2][2], int q_only, tdv_ltc *out) {
   const double Ar = 0.5 * (tf[0][0] + tf[1][1]), Ai = 0.5 * (tf[0][1] - tf[1][0]);
   const double Br = 0.5 * (tf[0][0] - tf[1][1]), Bi = 0.5 * (tf[0][1] + tf[1][0]);
   const double a = hypot(Ar, Ai), b = hypot(Br, Bi);
   /* 2ab <= a^2 + b^2 holds exactly; fmin removes a last-ulp excess. */
   const double q = fmin(1.0, 2.0 * a * b / (a * a + b * b));
   double pr, pim, cr, ci;
-  if (q <= LTC_Q_ROUNDOFF) {
-    out->q = out->psi = out->phi = 0.0;
-    return;
-  }
+  out->q = out->psi = out->phi = 0.0;
+  if (q <= LTC_Q_ROUNDOFF) return;
   out->q = q;
+  if (q_only) return;
   out->phi = reduce_half_turn(0.5 * atan2(Ar * Bi + Ai * Br, Ar * Br - Ai * Bi));
   pr = Ar * Br + Ai * Bi; /* A conj(B) */
   pim = Ai * Br - Ar * Bi;
@@ -152,9 +151,10 @@ static int same_point(const double *u, const double *v) {
 }
 
 /* The LTC of corners p[3]; f names the face in messages.  Validation first,
- * so *out is written only on success. */
+ * so *out is written only on success.  With q_only, psi, phi and max_angle
+ * are left 0 (q is the same, bit for bit). */
 static tdv_status ltc_of(const double *p[3], const tdv_geom *geo, tdv_idx f,
-                         tdv_ltc *out, tdv_err *err) {
+                         int q_only, tdv_ltc *out, tdv_err *err) {
   static const int pairs[3][2] = {{0, 1}, {1, 2}, {0, 2}};
   double e[3][2], tf[2][2], cross, dot;
   int s[3];
@@ -176,7 +176,12 @@ static tdv_status ltc_of(const double *p[3], const tdv_geom *geo, tdv_idx f,
                    geo ? "corners collinear (exact orientation 0)"
                        : "corners collinear (double cross product 0)");
   hexanematic(e, tf, s);
-  shape_from_matrix(tf, &r);
+  shape_from_matrix(tf, q_only, &r);
+  r.max_angle = 0.0;
+  if (q_only) {
+    *out = r;
+    return TDV_OK;
+  }
   /* The largest angle sits where the two shorter edges meet; as loop-ordered
    * vectors they point out of and into that corner, hence -dot.  atan2 of
    * |cross| and dot stays accurate near 0 and pi, where acos does not. */
@@ -200,14 +205,14 @@ tdv_status tdv_ltc_triangle(const double a[2], const double b[2],
     return TDV_FAIL(err, TDV_EINVAL, "ltc: NULL corner or output");
   if (geo && !geo->orient2d)
     return TDV_FAIL(err, TDV_EINVAL, "ltc: geometry table without orient2d");
-  return ltc_of(p, geo, TDV_NONE, out, err);
+  return ltc_of(p, geo, TDV_NONE, 0, out, err);
 }
 
 /* Corners of face f from face_he[f] on, so local edge k is the k-th
  * half-edge of the face: the tie order of DESIGN §6 rule 6.  On failure
  * out[0..f) hold the faces before the failing one. */
-tdv_status tdv_ltc_faces(const tdv_mesh *m, const tdv_geom *geo,
-                         tdv_ltc *out, tdv_err *err) {
+static tdv_status faces(const tdv_mesh *m, const tdv_geom *geo, int q_only, tdv_ltc *out,
+                        tdv_err *err) {
   if (!m || !out) return TDV_FAIL(err, TDV_EINVAL, "ltc: NULL mesh or output");
   if (geo && !geo->orient2d)
     return TDV_FAIL(err, TDV_EINVAL, "ltc: geometry table without orient2d");
@@ -220,10 +225,18 @@ tdv_status tdv_ltc_faces(const tdv_mesh *m, const tdv_geom *geo,
       xy[k][0] = m->x[m->he_orig[h]];
       xy[k][1] = m->y[m->he_orig[h]];
     }
-    st = ltc_of(p, geo, f, &out[f], err);
+    st = ltc_of(p, geo, f, q_only, &out[f], err);
     if (st != TDV_OK) return st;
   }
   return TDV_OK;
+}
+
+tdv_status tdv_ltc_faces(const tdv_mesh *m, const tdv_geom *geo, tdv_ltc *out, tdv_err *err) {
+  return faces(m, geo, 0, out, err);
+}
+
+tdv_status tdv_ltc_faces_q(const tdv_mesh *m, const tdv_geom *geo, tdv_ltc *out, tdv_err *err) {
+  return faces(m, geo, 1, out, err);
 }
 
 /* |sum| / n and its nematic angle arg(sum)/2 in [0, pi); a sum below the
