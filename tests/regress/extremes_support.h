@@ -197,7 +197,7 @@ struct stepper {
   }
   tdv_status flatten_relax(tdv_err *err) {
     tdv_flatten_report rep;
-    tdv_status st = tdv_flatten_targets(m.get(), f.get(), lbar.data(), err);
+    tdv_status st = tdv_flatten_targets(m.get(), f.get(), TDV_BOUNDARY_TARGET_MEAN, lbar.data(), err);
     if (st == TDV_OK) st = tdv_flatten_solve(m.get(), lbar.data(), g, &flatten, ws.get(), &rep, err);
     for (tdv_idx fc = 0; st == TDV_OK && fc < m->nf; fc++) {
       double p[3][2];

@@ -15,6 +15,7 @@
 #include <vector>
 
 extern "C" {
+#include "tdv/tdv_flatten.h"
 #include "tdv/tdv_ltc.h"
 #include "tdv/tdv_mesh_io.h"
 #include "tdv/tdv_scene.h"
@@ -140,6 +141,27 @@ TEST_CASE("the static boundary ring keeps its t = 0 faces; the dynamic one follo
     // applied to the current topology, which the next step uses.
     if (mode == TDV_RING_DYNAMIC) CHECK(ring == now);
   }
+}
+
+TEST_CASE("[passive] ring_rate is rate unless given; the new [flatten] keys default to the "
+          "reference", "[regress][run]") {
+  tdv_scene sc = tdv_scene_default();
+  sc.seed = 1;
+  sc.passive_rate = 4;
+  tdv_err err{};
+  REQUIRE(tdv_scene_finish(&sc, &err) == TDV_OK);
+  CHECK(sc.ring_rate == 4.0);  // the reference's one k (reference §2.6)
+  CHECK(sc.mu_collapse == 1.0);  // its 100 mu_A
+  CHECK(sc.boundary_target == TDV_BOUNDARY_TARGET_MEAN);
+  tdv_scene given = tdv_scene_default();
+  given.seed = 1;
+  REQUIRE(tdv_scene_set(&given, "passive.ring_rate=24", &err) == TDV_OK);
+  REQUIRE(tdv_scene_set(&given, "flatten.boundary_target=face", &err) == TDV_OK);
+  REQUIRE(tdv_scene_finish(&given, &err) == TDV_OK);
+  CHECK(given.ring_rate == 24.0);
+  CHECK(given.passive_rate == 6.0);
+  CHECK(given.boundary_target == TDV_BOUNDARY_TARGET_FACE);
+  CHECK(tdv_scene_set(&given, "flatten.boundary_target=outer", &err) == TDV_EPARSE);
 }
 
 TEST_CASE("an unperturbed, unsheared lattice is a fixed point", "[regress][run]") {

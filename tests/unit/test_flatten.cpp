@@ -134,7 +134,7 @@ TEST_CASE("flatten defaults and option checks", "[unit][flatten]") {
   tdv_flatten_opts o = tdv_flatten_opts_default();
   CHECK(o.mu_A == 0.01);
   CHECK(o.A0 == A0);
-  CHECK(o.relu_weight == 100.0);
+  CHECK(o.mu_collapse == 1.0);
   CHECK(o.relu_frac == 0.25);
   CHECK(o.gtol == 1e-10);
   CHECK(o.solver == TDV_FLATTEN_MULTIGRID);
@@ -177,15 +177,41 @@ TEST_CASE("targets are the mean of the two half-edges, boundary included",
   fields_ptr f(tdv_fields_alloc(2 * m->ne, nullptr));
   for (tdv_idx h = 0; h < f->nhe; h++) f->T[h] = 1.0 + 0.25 * (h % 3);
   std::vector<double> lbar(m->ne);
-  REQUIRE(tdv_flatten_targets(m.get(), f.get(), lbar.data(), nullptr) == TDV_OK);
+  REQUIRE(tdv_flatten_targets(m.get(), f.get(), TDV_BOUNDARY_TARGET_MEAN, lbar.data(), nullptr) == TDV_OK);
   for (tdv_idx e = 0; e < m->ne; e++)
     CHECK(lbar[e] == 0.5 * (f->T[2 * e] + f->T[2 * e + 1]));
   tdv_err err{};
   f->T[5] = -f->T[4] - 1.0;  // a negative mean on edge 2
-  CHECK(tdv_flatten_targets(m.get(), f.get(), lbar.data(), &err) == TDV_EINVAL);
+  CHECK(tdv_flatten_targets(m.get(), f.get(), TDV_BOUNDARY_TARGET_MEAN, lbar.data(), &err) == TDV_EINVAL);
   CHECK(std::string(err.msg).find("edge 2") != std::string::npos);
   fields_ptr small(tdv_fields_alloc(2, nullptr));
-  CHECK(tdv_flatten_targets(m.get(), small.get(), lbar.data(), &err) == TDV_EINVAL);
+  CHECK(tdv_flatten_targets(m.get(), small.get(), TDV_BOUNDARY_TARGET_MEAN, lbar.data(), &err) == TDV_EINVAL);
+}
+
+TEST_CASE("a face boundary target is its face's half-edge; interior edges keep the mean",
+          "[unit][flatten]") {
+  tdvt::mesh_ptr m = tdvt::build(tdvt::lattice(4, 3, 1.0));
+  REQUIRE(m);
+  fields_ptr f(tdv_fields_alloc(2 * m->ne, nullptr));
+  for (tdv_idx h = 0; h < f->nhe; h++) f->T[h] = 1.0 + 0.25 * (h % 3);
+  std::vector<double> lbar(m->ne);
+  REQUIRE(tdv_flatten_targets(m.get(), f.get(), TDV_BOUNDARY_TARGET_FACE, lbar.data(), nullptr) ==
+          TDV_OK);
+  int boundary = 0;
+  for (tdv_idx e = 0; e < m->ne; e++) {
+    if (tdv_mesh_edge_interior(m.get(), e)) {
+      CHECK(lbar[e] == 0.5 * (f->T[2 * e] + f->T[2 * e + 1]));
+    } else {
+      const tdv_idx inner = m->he_face[2 * e] != TDV_NONE ? 2 * e : 2 * e + 1;
+      CHECK(lbar[e] == f->T[inner]);
+      CHECK(lbar[e] != 0.5 * (f->T[2 * e] + f->T[2 * e + 1]));  // the two differ here
+      boundary++;
+    }
+  }
+  CHECK(boundary == 2 * (4 - 1) + 2 * (3 - 1));  // the outline of the 4 x 3 patch
+  tdv_err err{};
+  CHECK(tdv_flatten_targets(m.get(), f.get(), (tdv_boundary_target)2, lbar.data(), &err) ==
+        TDV_EINVAL);
 }
 
 TEST_CASE("compatible targets make flattening a no-op", "[unit][flatten]") {
@@ -350,7 +376,7 @@ TEST_CASE("after a feedback step the solve converges to gtol and reports truly",
   tdv_flatten_opts o = tdv_flatten_opts_default();
   o.solver = sv;
   std::vector<double> lbar(m->ne);
-  REQUIRE(tdv_flatten_targets(m.get(), f.get(), lbar.data(), nullptr) == TDV_OK);
+  REQUIRE(tdv_flatten_targets(m.get(), f.get(), TDV_BOUNDARY_TARGET_MEAN, lbar.data(), nullptr) == TDV_OK);
   double Lbar = 0;
   for (double l : lbar) Lbar += l / m->ne;
   tdv_flatten_report rep{};
@@ -501,7 +527,7 @@ TEST_CASE("the cached solver across time steps: as a fresh one and as Cholesky",
   for (int step = 0; step < 4; step++) {
     INFO("step " << step);
     REQUIRE(tdv_tension_step(m.get(), f.get(), tdvt::ring_of(m.get()).data(), &to, nullptr) == TDV_OK);
-    REQUIRE(tdv_flatten_targets(m.get(), f.get(), lbar.data(), nullptr) == TDV_OK);
+    REQUIRE(tdv_flatten_targets(m.get(), f.get(), TDV_BOUNDARY_TARGET_MEAN, lbar.data(), nullptr) == TDV_OK);
     const std::vector<double> x0(m->x, m->x + m->nv), y0(m->y, m->y + m->nv);
     std::vector<double> res[3][2];
     for (int k = 0; k < 3; k++) {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "mesh_fixtures.h"
@@ -41,6 +42,7 @@ TEST_CASE("tension defaults are the reference values: check names bad fields",
   CHECK(o.n == 4.0);
   CHECK(o.cutoff == 0.3);
   CHECK(o.rate == 6.0);
+  CHECK(o.ring_rate == 6.0);
   CHECK(o.source_strength == 0.0);
   CHECK(o.dt == 0.005);
   tdv_err err{};
@@ -55,6 +57,7 @@ TEST_CASE("tension defaults are the reference values: check names bad fields",
       {[](tdv_tension_opts *p, double v) { p->n = v; }, 0.5, "n"},
       {[](tdv_tension_opts *p, double v) { p->cutoff = v; }, -0.1, "cutoff"},
       {[](tdv_tension_opts *p, double v) { p->rate = v; }, nan, "rate"},
+      {[](tdv_tension_opts *p, double v) { p->ring_rate = v; }, nan, "ring_rate"},
       {[](tdv_tension_opts *p, double v) { p->source_strength = v; }, -1, "source_strength"},
       {[](tdv_tension_opts *p, double v) { p->source_angle = v; }, nan, "source_angle"},
       {[](tdv_tension_opts *p, double v) { p->dt = v; }, 0.0, "dt"},
@@ -145,6 +148,21 @@ TEST_CASE("rhs of the homeostatic ring: -rate (T - Tbar), Tp frozen, no source",
   for (int i = 0; i < 3; i++) CHECK(dTp[i] == 0.0);
   // Edges are not needed there even with a source.
   CHECK(tdv_tension_rhs(&o, 1, T, Tp, nullptr, dT, dTp, nullptr) == TDV_OK);
+}
+
+TEST_CASE("the ring relaxes at ring_rate, the passive tension decays at rate", "[unit][tension]") {
+  // ring_rate and rate are independent: the homeostatic bracket is
+  // -ring_rate (T - Tbar), the active face's passive decay -rate Tp.
+  tdv_tension_opts o = tdv_tension_opts_default();
+  o.ring_rate = 24.0;
+  o.rate = 2.0;
+  const double T[3] = {1.0, 1.5, 2.0}, Tp[3] = {0.4, 0.1, 0.0};
+  double dT[3], dTp[3];
+  REQUIRE(tdv_tension_rhs(&o, 1, T, Tp, nullptr, dT, dTp, nullptr) == TDV_OK);
+  CHECK(dT[0] == Approx(12.0).epsilon(1e-15));  // -24 (1 - 1.5)
+  CHECK(dT[2] == Approx(-12.0).epsilon(1e-15));
+  REQUIRE(tdv_tension_rhs(&o, 0, T, Tp, nullptr, dT, dTp, nullptr) == TDV_OK);
+  CHECK(dTp[0] == Approx(-0.8).epsilon(1e-15));  // -2 * 0.4
 }
 
 TEST_CASE("rhs source term: strength cos 2(theta - angle) T inside the bracket",

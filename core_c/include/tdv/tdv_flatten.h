@@ -6,14 +6,14 @@
  *
  * Objective over all positions t_i (reference §3.1):
  *   E = 1/2 sum_e (|t_a - t_b| - lbar_e)^2
- *     + (mu_A/2) [ w sum_f relu(c A0 - A_f)^2 + sum_f (A_f - A0)^2 ],
- * lbar_e the target of edge e (tdv_flatten_targets: the mean of its two
- * half-edges' T), A_f the signed (counter-clockwise positive) area of face
- * f, w = relu_weight (100) and c = relu_frac (1/4).  The area pull fixes the
+ *     + (mu_C/2) sum_f relu(c A0 - A_f)^2 + (mu_A/2) sum_f (A_f - A0)^2,
+ * lbar_e the target of edge e (tdv_flatten_targets), A_f the signed
+ * (counter-clockwise positive) area of face f, mu_C = mu_collapse (1, the
+ * reference's 100 mu_A) and c = relu_frac (1/4).  The area pull fixes the
  * global scale and the relu keeps triangles from collapsing or inverting;
  * E is invariant under rigid motions, which nothing pins (the gauge stage,
  * tdv_gauge.h, removes drift).  With the residual vector r = (edge
- * residuals, sqrt(mu_A)(A_f - A0), sqrt(w mu_A) relu(c A0 - A_f)),
+ * residuals, sqrt(mu_A)(A_f - A0), sqrt(mu_C) relu(c A0 - A_f)),
  * E = |r|^2 / 2, minimised by damped (Levenberg-Marquardt) iterations
  * whose linear steps the bridge solves: Newton steps on the exact Hessian
  * H by multigrid-preconditioned CG, through a solver handle that the
@@ -43,9 +43,11 @@ typedef enum tdv_flatten_solver {
 
 /** Options of the flattening; plain values, tdv_flatten_opts_default(). */
 typedef struct tdv_flatten_opts {
-  double mu_A;        /* area modulus, >= 0; default 0.01 (reference) */
+  double mu_A;        /* modulus of the area pull, >= 0; default 0.01
+                         (reference) */
   double A0;          /* reference triangle area, > 0; default sqrt(3)/4 */
-  double relu_weight; /* weight w of the anti-collapse term, >= 0; 100 */
+  double mu_collapse; /* modulus of the anti-collapse term, >= 0; default 1
+                         (the reference's 100 mu_A, reference §3.1) */
   double relu_frac;   /* its threshold c A0 as a fraction c of A0, >= 0; 1/4 */
   double gtol;        /* stop when max |dE/dx| <= gtol * Lbar, Lbar the mean
                          target; > 0; default 1e-10 (see flatten.c) */
@@ -97,13 +99,25 @@ tdv_flatten_ws *tdv_flatten_ws_alloc(tdv_idx nv, tdv_idx ne, tdv_idx nf,
  *  which must still be valid); NULL is a no-op. */
 void tdv_flatten_ws_free(tdv_flatten_ws *ws);
 
+/** The target of a boundary edge, which has one face. */
+typedef enum tdv_boundary_target {
+  /* the mean of its two half-edges, as for every edge (the reference's):
+   * the faceless half-edge follows the geometry only through the
+   * relaxation, so the target moves at half its face's rate (reference
+   * §2.2) */
+  TDV_BOUNDARY_TARGET_MEAN = 0,
+  /* its face's half-edge alone: the edge moves at its one triangle's rate,
+   * as eq:tension-dyn gives it */
+  TDV_BOUNDARY_TARGET_FACE = 1
+} tdv_boundary_target;
+
 /** Targets of the flattening: lbar[e] = (T[2e] + T[2e+1]) / 2 for every
- *  edge, boundary edges included (their faceless half-edge enters the mean,
- *  so a boundary target moves at half its face's rate; reference §2.2).
- *  TDV_EINVAL when f->nhe != 2 m->ne or a target is not finite and > 0
- *  (naming the edge); lbar then partly written.  O(ne). */
+ *  interior edge; for a boundary edge as `boundary` says.  TDV_EINVAL when
+ *  f->nhe != 2 m->ne, `boundary` is not one of the enum, or a target is not
+ *  finite and > 0 (naming the edge); lbar then partly written.  O(ne). */
 tdv_status tdv_flatten_targets(const tdv_mesh *m, const tdv_fields *f,
-                               double *lbar /* [ne] */, tdv_err *err);
+                               tdv_boundary_target boundary, double *lbar /* [ne] */,
+                               tdv_err *err);
 
 /** Energy E of the positions of m against the targets lbar[ne] (> 0), and,
  *  when grad is non-NULL, its gradient grad[2 nv] = J^T r, ordered

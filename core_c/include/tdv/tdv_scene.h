@@ -41,6 +41,10 @@ typedef enum tdv_tension_law_choice {
  *  (lattice 0.1, hard disks 0.075) when the scene is loaded. */
 #define TDV_SCENE_NOISE_DEFAULT (-1.0)
 
+/** Marks "ring_rate not given": it then resolves to [passive] rate, the
+ *  reference's single k (reference §2.6). */
+#define TDV_SCENE_RING_RATE_DEFAULT (-1.0)
+
 typedef struct tdv_scene {
   /* [run] */
   int seed;          /* required; seeds the run's one gsl_rng (mt19937) */
@@ -59,14 +63,18 @@ typedef struct tdv_scene {
   double n;          /* feedback exponent */
   double cutoff;     /* saturation coefficient of power_cutoff */
   /* [passive] */
-  double passive_rate; /* 1/tau: decay of passive tension, homeostasis rate */
+  double passive_rate; /* 1/tau: decay of passive tension */
+  double ring_rate;    /* 1/tau: homeostasis of the boundary ring (= passive_rate
+                          unless given) */
   int ring;            /* tdv_ring_mode of the homeostatic boundary ring */
   /* [t1] */
   double t1_threshold; /* 0: exact in-circle; > 0: signed length <= value */
   int t1_refractory;   /* steps before a flipped edge may flip again */
   /* [flatten] */
   double relax;        /* 1/tau: intrinsic -> geometric relaxation; inf = reset */
-  double mu_area;      /* area-regularisation modulus */
+  double mu_area;      /* modulus of the area pull toward A0 = sqrt(3)/4 */
+  double mu_collapse;  /* modulus of the anti-collapse term below A0 / 4 */
+  int boundary_target; /* tdv_boundary_target (tdv_flatten.h) */
   double gtol;         /* stop when max |gradient| <= gtol */
   int max_iter;        /* Gauss-Newton iterations before TDV_ENOCONV */
   /* [geometry] */
@@ -98,8 +106,9 @@ tdv_status tdv_scene_load(const char *path, tdv_scene *sc, tdv_err *err);
 /** Apply one "section.key=value" override (same checks as the file). */
 tdv_status tdv_scene_set(tdv_scene *sc, const char *assignment, tdv_err *err);
 
-/** After load and overrides: resolve kind-dependent defaults (noise), then
- *  the combination checks that a single key's range cannot express: dt <=
+/** After load and overrides: resolve the defaults that depend on other keys
+ *  (noise on the kind, ring_rate on rate), then the combination checks that
+ *  a single key's range cannot express: dt <=
  *  duration; kind = file needs [initial] file; TDV_EPARSE naming the keys. */
 tdv_status tdv_scene_finish(tdv_scene *sc, tdv_err *err);
 

@@ -42,19 +42,20 @@ typedef struct tdv_tension_opts {
   tdv_tension_law law;    /* default TDV_LAW_POWER_CUTOFF */
   double n;               /* feedback exponent, >= 1; default 4 */
   double cutoff;          /* saturation of power_cutoff, >= 0; default 0.3 */
-  double rate;            /* passive decay rate 1/tau_v and homeostasis rate of
-                             the boundary ring, per tau, >= 0; default 6 */
+  double rate;            /* passive decay rate 1/tau_v, per tau, >= 0; 6 */
+  double ring_rate;       /* homeostasis rate of the boundary ring, per tau,
+                             >= 0; default 6 (the reference's: = rate) */
   double source_strength; /* |N_S| per tau, >= 0; 0 (default) = no source */
   double source_angle;    /* axis of N_S, radians, finite; default 0 */
   double dt;              /* time step, tau, > 0; default 0.005 */
 } tdv_tension_opts;
 
 /** The reference code's values (reference §2.6): power_cutoff, n = 4,
- *  cutoff = 0.3, rate = 6, no source, dt = 0.005. */
+ *  cutoff = 0.3, rate = ring_rate = 6, no source, dt = 0.005. */
 tdv_tension_opts tdv_tension_opts_default(void);
 
 /** Validate opt: law one of the enum, every number finite, n >= 1,
- *  cutoff >= 0, rate >= 0, source_strength >= 0, dt > 0.
+ *  cutoff >= 0, rate >= 0, ring_rate >= 0, source_strength >= 0, dt > 0.
  *  TDV_EINVAL naming the first bad field. */
 tdv_status tdv_tension_opts_check(const tdv_tension_opts *opt, tdv_err *err);
 

@@ -16,7 +16,8 @@
 /* [tension] power_cutoff g = T^n - cutoff T^(n+1) - rate Tp (the code's). */
 #define TDV_DEFAULT_N 4.0
 #define TDV_DEFAULT_CUTOFF 0.3
-/* [passive] rate, 1/tau: decay of Tp and homeostasis of the ring. */
+/* [passive] rate, 1/tau: decay of Tp, and (unless [passive] ring_rate says
+   otherwise) homeostasis of the ring: the reference's one k. */
 #define TDV_DEFAULT_PASSIVE_RATE 6.0
 
 /* [t1]: the exact in-circle criterion, no refractory period (the code's
@@ -29,6 +30,9 @@
    intrinsic to geometric tensions, e^-2 per step at dt = 0.005
    (reference §2.3). */
 #define TDV_DEFAULT_MU_AREA 0.01
+/* [flatten] mu_collapse: the anti-collapse modulus, the reference's
+   100 mu_A (reference §3.1). */
+#define TDV_DEFAULT_MU_COLLAPSE 1.0
 #define TDV_DEFAULT_GTOL 1e-10
 #define TDV_DEFAULT_MAX_ITER 50
 #define TDV_DEFAULT_RELAX 400.0

@@ -100,7 +100,7 @@ tdv_flatten_opts tdv_flatten_opts_default(void) {
   tdv_flatten_opts o;
   o.mu_A = TDV_DEFAULT_MU_AREA;
   o.A0 = sqrt(3.0) / 4.0;
-  o.relu_weight = 100.0;
+  o.mu_collapse = TDV_DEFAULT_MU_COLLAPSE;
   o.relu_frac = 0.25;
   o.gtol = TDV_DEFAULT_GTOL;
   o.xtol = FLATTEN_XTOL;
@@ -120,7 +120,7 @@ tdv_status tdv_flatten_opts_check(const tdv_flatten_opts *o, tdv_err *err) {
                     (double)o->field)
   FLATTEN_REQUIRE(isfinite(o->mu_A) && o->mu_A >= 0, mu_A);
   FLATTEN_REQUIRE(isfinite(o->A0) && o->A0 > 0, A0);
-  FLATTEN_REQUIRE(isfinite(o->relu_weight) && o->relu_weight >= 0, relu_weight);
+  FLATTEN_REQUIRE(isfinite(o->mu_collapse) && o->mu_collapse >= 0, mu_collapse);
   FLATTEN_REQUIRE(isfinite(o->relu_frac) && o->relu_frac >= 0, relu_frac);
   FLATTEN_REQUIRE(isfinite(o->gtol) && o->gtol > 0, gtol);
   FLATTEN_REQUIRE(isfinite(o->xtol) && o->xtol >= 0, xtol);
@@ -192,13 +192,19 @@ tdv_flatten_ws *tdv_flatten_ws_alloc(tdv_idx nv, tdv_idx ne, tdv_idx nf,
 }
 
 tdv_status tdv_flatten_targets(const tdv_mesh *m, const tdv_fields *f,
-                               double *lbar, tdv_err *err) {
+                               tdv_boundary_target boundary, double *lbar, tdv_err *err) {
   if (!m || !f || !lbar) return TDV_FAIL(err, TDV_EINVAL, "flatten: NULL argument");
   if (f->nhe != 2 * m->ne)
     return TDV_FAIL(err, TDV_EINVAL, "flatten: fields hold %d half-edges, mesh %d",
                     (int)f->nhe, (int)(2 * m->ne));
+  if (boundary != TDV_BOUNDARY_TARGET_MEAN && boundary != TDV_BOUNDARY_TARGET_FACE)
+    return TDV_FAIL(err, TDV_EINVAL, "flatten: unknown boundary target %d", (int)boundary);
   for (tdv_idx e = 0; e < m->ne; e++) {
-    lbar[e] = 0.5 * (f->T[2 * e] + f->T[2 * e + 1]);
+    const tdv_idx h = 2 * e;
+    if (boundary == TDV_BOUNDARY_TARGET_FACE && !tdv_mesh_edge_interior(m, e))
+      lbar[e] = f->T[m->he_face[h] != TDV_NONE ? h : h + 1];
+    else
+      lbar[e] = 0.5 * (f->T[h] + f->T[h + 1]);
     if (!(isfinite(lbar[e]) && lbar[e] > 0))
       return TDV_FAIL(err, TDV_EINVAL, "flatten: edge %d target %g not finite "
                       "and > 0", (int)e, lbar[e]);
@@ -233,13 +239,13 @@ static double face_area(const tdv_idx v[3], const double *x, const double *y,
 /* r, g and E = |r|^2 / 2 at positions (x, y): edge residuals
  * r_e = |t_a - t_b| - lbar_e with gradient r_e (u, -u), u the unit vector
  * b -> a; the area pull sqrt(mu_A)(A - A0) and the anti-collapse
- * sqrt(w mu_A) relu(c A0 - A), with gradient r dA/dt times sqrt(mu_A) and
- * -sqrt(w mu_A).  Returns the id of a zero-length edge (nothing else valid
+ * sqrt(mu_C) relu(c A0 - A), with gradient r dA/dt times sqrt(mu_A) and
+ * -sqrt(mu_C).  Returns the id of a zero-length edge (nothing else valid
  * then), or TDV_NONE. */
 static tdv_idx evaluate(const tdv_mesh *m, const double *x, const double *y,
                         const double *lbar, const tdv_flatten_opts *o,
                         tdv_flatten_ws *ws, double *r, double *g, double *E) {
-  const double sa = sqrt(o->mu_A), sr = sqrt(o->relu_weight * o->mu_A);
+  const double sa = sqrt(o->mu_A), sr = sqrt(o->mu_collapse);
   const double floor_A = o->relu_frac * o->A0;
   double s = 0;
   memset(g, 0, (size_t)ws->ncol * sizeof *g);
@@ -287,7 +293,7 @@ static double max_abs(const double *v, int32_t n) {
  * H = J^T J + sum_k r_k d^2 r_k, the exact Hessian of E:
  *   edge e:  r_e d^2 l_e = (r_e / l_e) n n^T on (t_a, -t_b), n the unit
  *            normal of the edge (negative for a compressed edge);
- *   face f:  s H_A with s = mu_A (A - A0) + w mu_A (A - c A0) [relu active]
+ *   face f:  s H_A with s = mu_A (A - A0) + mu_C (A - c A0) [relu active]
  *            (dE/dA), H_A the constant Hessian of the area: d^2 A / dx_i
  *            dy_j = K_ij / 2, K_ij = +1 for j = i+1, -1 for j = i-1 (mod 3).
  * Near the minimiser H is positive definite but for the rigid motions, so
@@ -309,8 +315,8 @@ static double max_abs(const double *v, int32_t n) {
 static void face_coefs(const tdv_flatten_opts *o, double A, double *wA, double *s) {
   const double floor_A = o->relu_frac * o->A0;
   const int relu = A < floor_A;
-  *wA = o->mu_A + (relu ? o->relu_weight * o->mu_A : 0.0);
-  *s = o->mu_A * (A - o->A0) + (relu ? o->relu_weight * o->mu_A * (A - floor_A) : 0.0);
+  *wA = o->mu_A + (relu ? o->mu_collapse : 0.0);
+  *s = o->mu_A * (A - o->A0) + (relu ? o->mu_collapse * (A - floor_A) : 0.0);
 }
 
 /* The block pattern of H for the current topology, in O(ne): block row v
@@ -492,10 +498,10 @@ static void put(tdv_flatten_ws *ws, int32_t row, int32_t col, double v) {
 }
 
 /* J at (x, y) as triplets and b = -r: edge rows (u, -u), area rows
- * sqrt(mu_A) dA, active anti-collapse rows -sqrt(w mu_A) dA. */
+ * sqrt(mu_A) dA, active anti-collapse rows -sqrt(mu_C) dA. */
 static void build_rows(const tdv_mesh *m, const double *x, const double *y,
                        const tdv_flatten_opts *o, tdv_flatten_ws *ws) {
-  const double sa = sqrt(o->mu_A), sr = sqrt(o->relu_weight * o->mu_A);
+  const double sa = sqrt(o->mu_A), sr = sqrt(o->mu_collapse);
   ws->tnnz = 0;
   for (tdv_idx e = 0; e < m->ne; e++) {
     const tdv_idx a = m->he_orig[2 * e], b = m->he_orig[2 * e + 1];

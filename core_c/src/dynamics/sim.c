@@ -84,6 +84,7 @@ static void configure(tdv_sim *s) {
   s->tension.n = sc->n;
   s->tension.cutoff = sc->cutoff;
   s->tension.rate = sc->passive_rate;
+  s->tension.ring_rate = sc->ring_rate;
   s->tension.dt = sc->dt;
   if (sc->has_source) {
     s->tension.source_strength = sc->source_strength;
@@ -91,6 +92,7 @@ static void configure(tdv_sim *s) {
   }
   s->flatten = tdv_flatten_opts_default();
   s->flatten.mu_A = sc->mu_area;
+  s->flatten.mu_collapse = sc->mu_collapse;
   s->flatten.gtol = sc->gtol;
   s->flatten.max_iter = sc->max_iter;
   s->t1 = tdv_t1_opts_default();
@@ -286,9 +288,11 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
         the boundary of the topology the previous step left. */
   st = tdv_tension_step(s->mesh, s->fields, s->ring, &s->tension, err);
   if (st != TDV_OK) return stage_failed(s, "tension", st, err);
-  /* 2. Flattening: positions fit the mean of the two half-edge targets. */
+  /* 2. Flattening: positions fit the targets, the mean of the two
+        half-edges ([flatten] boundary_target says for boundary edges). */
   enter_stage(s, TDV_STAGE_FLATTEN);
-  st = tdv_flatten_targets(s->mesh, s->fields, s->lbar, err);
+  st = tdv_flatten_targets(s->mesh, s->fields, (tdv_boundary_target)s->scene.boundary_target,
+                           s->lbar, err);
   if (st == TDV_OK)
     st = tdv_flatten_solve(s->mesh, s->lbar, s->geo, &s->flatten, s->flatten_ws,
                            &s->flatten_report, err);

@@ -30,6 +30,7 @@ tdv_tension_opts tdv_tension_opts_default(void) {
   o.n = TDV_DEFAULT_N;
   o.cutoff = TDV_DEFAULT_CUTOFF;
   o.rate = TDV_DEFAULT_PASSIVE_RATE;
+  o.ring_rate = TDV_DEFAULT_PASSIVE_RATE; /* the reference's one k */
   o.source_strength = 0.0;
   o.source_angle = 0.0;
   o.dt = TDV_DEFAULT_DT;
@@ -48,6 +49,9 @@ tdv_status tdv_tension_opts_check(const tdv_tension_opts *o, tdv_err *err) {
   if (!(isfinite(o->rate) && o->rate >= 0.0))
     return TDV_FAIL(err, TDV_EINVAL, "tension: rate = %g not finite and >= 0",
                     o->rate);
+  if (!(isfinite(o->ring_rate) && o->ring_rate >= 0.0))
+    return TDV_FAIL(err, TDV_EINVAL, "tension: ring_rate = %g not finite and >= 0",
+                    o->ring_rate);
   if (!(isfinite(o->source_strength) && o->source_strength >= 0.0))
     return TDV_FAIL(err, TDV_EINVAL,
                     "tension: source_strength = %g not finite and >= 0",
@@ -112,7 +116,7 @@ typedef enum rates_fail {
  * PAPER: eq:tension-dyn (mean-subtracted bracket), eq:tension-dyn-source
  * (the source gain times T_i inside the bracket); reference §2.1 for the
  * passive decay inside the bracket and the homeostatic boundary ring, whose
- * -rate (T_i - Tbar) is the same bracket with g_i = -rate T_i.
+ * -ring_rate (T_i - Tbar) is the same bracket with g_i = -ring_rate T_i.
  * The mean is subtracted as dT_i = ((g_i - g_j) + (g_i - g_k)) / 3 rather
  * than g_i - (g_0 + g_1 + g_2) / 3: equal g give exactly zero (a lattice of
  * equal tensions is an exact fixed point), and equal pairs stay equal. */
@@ -133,7 +137,7 @@ static rates_fail rates(const tdv_tension_opts *o, int homeostatic,
   Tbar = (T[0] + T[1] + T[2]) / 3.0;
   for (int i = 0; i < 3; i++) {
     if (homeostatic) {
-      g[i] = -o->rate * T[i];
+      g[i] = -o->ring_rate * T[i];
     } else {
       g[i] = feedback(o, T[i], Tbar) - o->rate * Tp[i];
       if (src) g[i] += source_gain(o, edge[2 * i], edge[2 * i + 1]) * T[i];

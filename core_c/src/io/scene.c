@@ -11,6 +11,7 @@
 
 #include "defaults.h"
 #include "internal.h"
+#include "tdv/tdv_flatten.h"
 #include "tdv/tdv_scene.h"
 
 #define OFF(field) offsetof(tdv_scene, field)
@@ -18,6 +19,7 @@
 static const char *const initial_kinds[] = {"lattice", "hard_disks", "file", NULL};
 static const char *const laws[] = {"power_cutoff", "power", NULL};
 static const char *const ring_modes[] = {"static", "dynamic", NULL};
+static const char *const boundary_targets[] = {"mean", "face", NULL};
 static const char *const predicate_modes[] = {"exact", "naive", NULL};
 static const char *const construction_modes[] = {"double", "exact", NULL};
 
@@ -58,7 +60,9 @@ static const tdv_ini_key keys[] = {
     {"tension", "cutoff", TDV_INI_DOUBLE, OFF(cutoff), 0, 10, NULL, 0,
      "saturation coefficient of power_cutoff"},
     {"passive", "rate", TDV_INI_DOUBLE, OFF(passive_rate), 0, 1e4, NULL, 0,
-     "decay rate of passive tension and boundary homeostasis, 1/tau"},
+     "decay rate of passive tension, 1/tau"},
+    {"passive", "ring_rate", TDV_INI_DOUBLE, OFF(ring_rate), 0, 1e4, NULL, 0,
+     "homeostasis rate of the boundary ring, 1/tau (default: rate)"},
     {"passive", "ring", TDV_INI_CHOICE, OFF(ring), 0, 0, ring_modes, 0,
      "homeostatic boundary ring: static (faces touching the boundary at t = 0, "
      "by id; the reference's) | dynamic (recomputed every step)"},
@@ -69,7 +73,11 @@ static const tdv_ini_key keys[] = {
     {"flatten", "relax", TDV_INI_DOUBLE, OFF(relax), 0, 1e12, NULL, TDV_INI_ALLOW_INF,
      "intrinsic-to-geometric relaxation rate, 1/tau (inf: exact reset)"},
     {"flatten", "mu_area", TDV_INI_DOUBLE, OFF(mu_area), 0, 1e3, NULL, 0,
-     "area regularisation modulus"},
+     "modulus of the pull of every triangle area toward sqrt(3)/4"},
+    {"flatten", "mu_collapse", TDV_INI_DOUBLE, OFF(mu_collapse), 0, 1e3, NULL, 0,
+     "modulus of the penalty on triangle areas below sqrt(3)/16 (anti-collapse)"},
+    {"flatten", "boundary_target", TDV_INI_CHOICE, OFF(boundary_target), 0, 0, boundary_targets, 0,
+     "target of a boundary edge: mean of its half-edges (reference) | face (its triangle's)"},
     {"flatten", "gtol", TDV_INI_DOUBLE, OFF(gtol), 1e-15, 1, NULL, 0,
      "convergence: max |gradient| of the flattening energy"},
     {"flatten", "max_iter", TDV_INI_INT, OFF(max_iter), 1, 100000, NULL, 0,
@@ -107,11 +115,14 @@ tdv_scene tdv_scene_default(void) {
   sc.n = TDV_DEFAULT_N;
   sc.cutoff = TDV_DEFAULT_CUTOFF;
   sc.passive_rate = TDV_DEFAULT_PASSIVE_RATE;
+  sc.ring_rate = TDV_SCENE_RING_RATE_DEFAULT;
   sc.ring = TDV_RING_STATIC;
   sc.t1_threshold = TDV_DEFAULT_T1_THRESHOLD;
   sc.t1_refractory = TDV_DEFAULT_T1_REFRACTORY;
   sc.relax = TDV_DEFAULT_RELAX;
   sc.mu_area = TDV_DEFAULT_MU_AREA;
+  sc.mu_collapse = TDV_DEFAULT_MU_COLLAPSE;
+  sc.boundary_target = TDV_BOUNDARY_TARGET_MEAN;
   sc.gtol = TDV_DEFAULT_GTOL;
   sc.max_iter = TDV_DEFAULT_MAX_ITER;
   sc.predicates = TDV_PREDICATES_EXACT;
@@ -125,11 +136,13 @@ tdv_scene tdv_scene_default(void) {
 }
 
 /* The reference perturbs lattices by 0.1 and hard-disk packings by 0.075
-   (reference §6); an unset noise takes the value of the kind. */
+   (reference §6); an unset noise takes the value of the kind.  Its one k
+   is both the passive decay and the ring's homeostasis rate (§2.6). */
 static void resolve_defaults(tdv_scene *sc) {
   if (sc->noise == TDV_SCENE_NOISE_DEFAULT)
     sc->noise = sc->initial_kind == TDV_INITIAL_HARD_DISKS ? TDV_DEFAULT_DISK_NOISE
                                                            : TDV_DEFAULT_LATTICE_NOISE;
+  if (sc->ring_rate == TDV_SCENE_RING_RATE_DEFAULT) sc->ring_rate = sc->passive_rate;
 }
 
 /* The combination checks of tdv_scene_finish. */
