@@ -7,11 +7,14 @@
  * reference steady states) and, with [isogonal], DIR/isogonal.csv.
  *
  * --from-run RUNDIR reads RUNDIR/series.csv of `tdv run` (columns found by
- * name: t, q, N required; aspect_ratio, t1_rate, theta optional), starts
- * the model from the first row's q, N (and theta), evaluates it at the run's
- * own times and writes the measured columns beside the prediction
- * (q_measured, ...), row for row: the theory-versus-simulation comparison
- * in one file.
+ * name: t, q, N required; aspect_ratio, t1_rate, theta, t1_cycles, q_reset
+ * optional), starts the model from the first row's q, N (and theta), takes
+ * q0 from the last row's q_reset unless the scene gives q0 (docs/meanfield.md
+ * §7), evaluates it at the run's own times and writes the measured columns
+ * beside the prediction (q_measured, ...), row for row: the
+ * theory-versus-simulation comparison in one file.  It then prints on
+ * stdout the q0 used and the measured against the predicted aspect ratio at
+ * the run's peak and at its end.
  * Bad input (scene or run series) exits 2 naming file:line.
  */
 #include <math.h>
@@ -27,18 +30,21 @@
 #define LINE_CAP 65536 /* longest line accepted in a run's series.csv */
 
 /* Measured columns taken from a run, by header name; the first three are
-   required. */
-enum { RUN_T = 0, RUN_Q, RUN_N, RUN_ASPECT, RUN_RATE, RUN_THETA, RUN_COLS };
-static const char *const run_names[RUN_COLS] = {"t", "q", "N", "aspect_ratio", "t1_rate", "theta"};
+   required.  The T1 cycles give q0 and are not echoed in series.csv. */
+enum { RUN_T = 0, RUN_Q, RUN_N, RUN_ASPECT, RUN_RATE, RUN_THETA, RUN_CYCLES, RUN_QRESET, RUN_COLS };
+static const char *const run_names[RUN_COLS] = {"t",       "q",     "N",         "aspect_ratio",
+                                                "t1_rate", "theta", "t1_cycles", "q_reset"};
 static const char *const run_out_names[RUN_COLS] = {
-    NULL, "q_measured", "N_measured", "aspect_ratio_measured", "gamma_measured", "theta_measured"};
+    NULL, "q_measured", "N_measured", "aspect_ratio_measured", "gamma_measured", "theta_measured",
+    NULL, NULL};
 
 typedef struct run_series {
   char path[PATH_CAP];
   int col[RUN_COLS];   /* column index in the run's file, -1 absent */
   double *v[RUN_COLS]; /* [n] values per measured column */
   tdv_idx n, cap;
-  int first_line; /* line of the first data row (messages) */
+  int header_line, first_line, last_line; /* lines of the header and data rows (messages) */
+  int q0_from_run;     /* q0 taken from the last row's q_reset */
 } run_series;
 
 static void run_series_free(run_series *r) {
@@ -156,9 +162,11 @@ static tdv_status read_run(const char *rundir, run_series *r, tdv_err *err) {
       continue;
     } else if (!have_header) {
       s = parse_header(r, line, lineno, err);
+      r->header_line = lineno;
       have_header = 1;
     } else {
       if (r->n == 0) r->first_line = lineno;
+      r->last_line = lineno;
       s = parse_row(r, line, lineno, err);
     }
   }
@@ -172,10 +180,33 @@ static tdv_status read_run(const char *rundir, run_series *r, tdv_err *err) {
   return s;
 }
 
+/* q0 from the run unless the scene gives it: the mean minimum q of the T1
+   cycles the run completed, which its last row holds (docs/meanfield.md §7). */
+static tdv_status adopt_q0(tdv_meanfield_scene *sc, run_series *r, tdv_err *err) {
+  if (tdv_meanfield_scene_given(sc, "meanfield", "q0")) return TDV_OK;
+  if (r->col[RUN_QRESET] < 0 || r->col[RUN_CYCLES] < 0) {
+    snprintf(err->msg, sizeof err->msg,
+             "%.120s:%d: no columns 't1_cycles', 'q_reset' to estimate q0 from; set [meanfield] q0",
+             r->path, r->header_line);
+    return TDV_EPARSE;
+  }
+  if (!(r->v[RUN_CYCLES][r->n - 1] > 0)) {
+    snprintf(err->msg, sizeof err->msg,
+             "%.120s:%d: t1_cycles = 0: the run completed no T1 cycle to estimate q0 from; set "
+             "[meanfield] q0",
+             r->path, r->last_line);
+    return TDV_EPARSE;
+  }
+  sc->q0 = r->v[RUN_QRESET][r->n - 1];
+  r->q0_from_run = 1;
+  return TDV_OK;
+}
+
 /* Start the scene from the run's first row and take its time grid. */
-static tdv_status adopt_run(tdv_meanfield_scene *sc, const run_series *r, tdv_err *err) {
+static tdv_status adopt_run(tdv_meanfield_scene *sc, run_series *r, tdv_err *err) {
   tdv_err cerr = {0};
-  tdv_status s;
+  tdv_status s = adopt_q0(sc, r, err);
+  if (s != TDV_OK) return s;
   sc->q_init = r->v[RUN_Q][0];
   sc->N_init = r->v[RUN_N][0];
   if (r->col[RUN_THETA] >= 0) sc->N_angle = r->v[RUN_THETA][0];
@@ -183,8 +214,8 @@ static tdv_status adopt_run(tdv_meanfield_scene *sc, const run_series *r, tdv_er
   sc->output_dt = sc->duration / (double)(r->n - 1);
   s = tdv_meanfield_scene_check(sc, &cerr);
   if (s != TDV_OK)
-    snprintf(err->msg, sizeof err->msg, "%.80s:%d: first row q = %g, N = %g: %.100s", r->path,
-             r->first_line, sc->q_init, sc->N_init, cerr.msg);
+    snprintf(err->msg, sizeof err->msg, "%.80s:%d: first row q = %g, N = %g (q0 = %g): %.100s",
+             r->path, r->first_line, sc->q_init, sc->N_init, sc->q0, cerr.msg);
   return s;
 }
 
@@ -207,7 +238,7 @@ static tdv_status close_out(FILE *f, const char *path, tdv_status s, tdv_err *er
 }
 
 static tdv_status write_scene(const char *dir, const tdv_meanfield_scene *sc, const char *from_run,
-                              tdv_err *err) {
+                              const run_series *run, tdv_err *err) {
   char path[PATH_CAP];
   FILE *f = open_out(dir, "scene.ini", path, err);
   tdv_status s;
@@ -221,6 +252,9 @@ static tdv_status write_scene(const char *dir, const tdv_meanfield_scene *sc, co
             "; q_init, N_init from the first row of %s/series.csv; output times are "
             "that run's\n",
             from_run);
+  if (from_run && run->q0_from_run)
+    fprintf(f, "; q0 from its last row: the mean minimum q of %.0f T1 cycles (q_reset)\n",
+            run->v[RUN_CYCLES][run->n - 1]);
   s = tdv_meanfield_scene_write(f, sc, err);
   return close_out(f, path, s, err);
 }
@@ -236,7 +270,7 @@ static tdv_status write_series(const char *dir, const tdv_meanfield_scene *sc,
   fputs("t,q,N,aspect_ratio,gamma,theta,strain,strain_angle", f);
   if (!sc->has_ensemble) fputs(",lambda", f);
   for (j = RUN_Q; run && j < RUN_COLS; j++)
-    if (run->col[j] >= 0) fprintf(f, ",%s", run_out_names[j]);
+    if (run->col[j] >= 0 && run_out_names[j]) fprintf(f, ",%s", run_out_names[j]);
   fputc('\n', f);
   for (k = 0; k < n; k++) {
     const tdv_meanfield_row *r = &rows[k];
@@ -244,7 +278,7 @@ static tdv_status write_series(const char *dir, const tdv_meanfield_scene *sc,
             r->gamma, r->theta, r->strain, r->strain_angle);
     if (!sc->has_ensemble) fprintf(f, ",%.17g", r->lambda);
     for (j = RUN_Q; run && j < RUN_COLS; j++)
-      if (run->col[j] >= 0) fprintf(f, ",%.17g", run->v[j][k]);
+      if (run->col[j] >= 0 && run_out_names[j]) fprintf(f, ",%.17g", run->v[j][k]);
     fputc('\n', f);
   }
   return close_out(f, path, TDV_OK, err);
@@ -292,6 +326,7 @@ static tdv_status write_meta(const char *dir, const tdv_meanfield_scene *sc, tdv
   fprintf(f, "revision = %s\nmode = %s\nrows = %d\n", tdv_revision(),
           sc->has_ensemble ? "ensemble" : "ode", (int)n);
   if (run) fprintf(f, "from_run = %s\n", run->path);
+  if (run && run->q0_from_run) fprintf(f, "q0_from_run = %.17g\n", sc->q0);
   fputs(
       "\n[columns]\n"
       "t = time, tau\n"
@@ -339,6 +374,34 @@ static tdv_status write_isogonal(const char *dir, const tdv_meanfield_scene *sc,
   return close_out(f, path, s, err);
 }
 
+/* ---- the comparison on stdout ---- */
+
+/* The q0 used, the T1-free start when the run begins at or below it, and
+ * the measured against the predicted aspect ratio at the run's peak (its
+ * first row of largest aspect_ratio) and at its last row. */
+static void print_comparison(FILE *out, const tdv_meanfield_scene *sc,
+                             const tdv_meanfield_row *rows, const run_series *run) {
+  const double *t = run->v[RUN_T], *a = run->v[RUN_ASPECT];
+  tdv_idx k, peak = 0, end = run->n - 1;
+  if (run->q0_from_run)
+    fprintf(out, "q0 = %.4f from %s (the mean minimum q of %.0f T1 cycles)\n", sc->q0, run->path,
+            run->v[RUN_CYCLES][end]);
+  else
+    fprintf(out, "q0 = %.4f from the scene\n", sc->q0);
+  if (sc->q_init <= sc->q0) /* qbar = q_init e^{(t - t0) c_q / tau} reaches q0 */
+    fprintf(out, "q_init = %.4f <= q0: no T1s until qbar reaches q0 at t = %.4f tau\n",
+            sc->q_init, t[0] + sc->tau / sc->c_q * log(sc->q0 / sc->q_init));
+  if (run->col[RUN_ASPECT] < 0) {
+    fprintf(out, "aspect ratio: no column 'aspect_ratio' in the run\n");
+    return;
+  }
+  for (k = 1; k < run->n; k++)
+    if (a[k] > a[peak]) peak = k;
+  fprintf(out, "aspect ratio  t/tau   measured  predicted\n");
+  fprintf(out, "peak          %6.3f  %8.4f  %9.4f\n", t[peak], a[peak], rows[peak].aspect_ratio);
+  fprintf(out, "end           %6.3f  %8.4f  %9.4f\n", t[end], a[end], rows[end].aspect_ratio);
+}
+
 /* ---- the command ---- */
 
 static tdv_status load_scene(const tdv_app_args *a, tdv_meanfield_scene *sc, run_series *run,
@@ -371,10 +434,11 @@ static tdv_status solve_and_write(const tdv_meanfield_scene *sc, const char *dir
     s = tdv_meanfield_run(sc, t, n, rows, err);
   }
   if (s == TDV_OK) s = tdv_app_mkdir(dir, err);
-  if (s == TDV_OK) s = write_scene(dir, sc, a->from_run, err);
+  if (s == TDV_OK) s = write_scene(dir, sc, a->from_run, run, err);
   if (s == TDV_OK) s = write_series(dir, sc, rows, n, run, err);
   if (s == TDV_OK) s = write_meta(dir, sc, n, run, err);
   if (s == TDV_OK && sc->has_isogonal) s = write_isogonal(dir, sc, err);
+  if (s == TDV_OK && run) print_comparison(stdout, sc, rows, run);
   free(t);
   free(rows);
   return s;

@@ -16,10 +16,11 @@ struct result {
   std::string err;  // its stderr
 };
 
-// Run `tdv meanfield ARGS`, collecting stderr.
-result meanfield(const std::string &args) {
+// Run `tdv meanfield ARGS`, collecting stderr (or, with out, stdout).
+result meanfield(const std::string &args, bool out = false) {
   result r{-1, ""};
-  const std::string cmd = std::string(TDV_BINARY) + " meanfield " + args + " 2>&1 >/dev/null";
+  const std::string cmd =
+      std::string(TDV_BINARY) + " meanfield " + args + (out ? " 2>/dev/null" : " 2>&1 >/dev/null");
   FILE *f = popen(cmd.c_str(), "r");
   REQUIRE(f != nullptr);
   char buf[512];
@@ -140,14 +141,15 @@ TEST_CASE("meanfield cli: --from-run predicts beside the measured series", "[ana
         "N_measured,theta_measured");
   CHECK(fields(csv2[1])[5] == Approx(1.25).epsilon(1e-15));
   CHECK(fields(csv2[2])[7] == Approx(1.25).epsilon(1e-12));  // strain along it
-  // a run starting below q0 is bad input at its first data row
+  // a run starting at or above the mean threshold is bad input at its first
+  // data row (below q0 is a start without T1s: the next test)
   {
     std::ofstream f(run + "/series.csv");
-    f << "# a comment line\nt,q,N\n0,0.2,0.5\n1,0.3,0.4\n";
+    f << "# a comment line\nt,q,N\n0,0.7,0.5\n1,0.3,0.4\n";
   }
   r = meanfield(kCases + "default.ini --from-run " + run + " --out " + dir);
   CHECK(r.status == 2);
-  CHECK(r.err.find(run + "/series.csv:3: first row q = 0.2") != std::string::npos);
+  CHECK(r.err.find(run + "/series.csv:3: first row q = 0.7") != std::string::npos);
   // a missing column and a broken number
   {
     std::ofstream f(run + "/series.csv");
@@ -165,6 +167,64 @@ TEST_CASE("meanfield cli: --from-run predicts beside the measured series", "[ana
   CHECK(r.err.find("series.csv:3: column 'N'") != std::string::npos);
   r = meanfield(kCases + "default.ini --from-run /nonexistent --out " + dir);
   CHECK(r.status == 2);
+  std::system(("rm -rf " + dir + " " + run).c_str());
+}
+
+TEST_CASE("meanfield cli: --from-run takes q0 from the run unless the scene sets it, and "
+          "prints the aspect ratio at the peak and the end", "[analytic]") {
+  // A run's series with the T1-cycle columns: q0 = the last row's q_reset
+  // (0.35 here), q(0) = 0.2 below it, and a measured aspect ratio peaking
+  // at t = 0.5 (row 10, value 1.5) and ending at 1.3.
+  const std::string run = outdir("run_q0"), dir = outdir("pred_q0");
+  std::system(("mkdir -p " + run).c_str());
+  {
+    std::ofstream f(run + "/series.csv");
+    f << "t,q,N,aspect_ratio,t1_cycles,q_reset\n";
+    for (int k = 0; k <= 20; k++)
+      f << 0.05 * k << "," << 0.2 + 0.01 * k << ",0.5,"
+        << (k <= 10 ? 1.0 + 0.05 * k : 1.5 - 0.02 * (k - 10)) << "," << 40 * k << ","
+        << (k == 0 ? 0.0 : 0.35 + 0.1 / k) << "\n";
+  }
+  result r = meanfield(kCases + "from_run.ini --from-run " + run + " --out " + dir, true);
+  REQUIRE(r.status == 0);
+  const auto out = lines(r.err);
+  REQUIRE(out.size() == 5);
+  CHECK(out[0] == "q0 = 0.3550 from " + run + "/series.csv (the mean minimum q of 800 T1 cycles)");
+  // qbar = 0.2 e^{2.2 t} reaches q0 = 0.355 at t = ln(1.775) / 2.2 = 0.26077
+  CHECK(out[1] == "q_init = 0.2000 <= q0: no T1s until qbar reaches q0 at t = 0.2608 tau");
+  CHECK(out[2] == "aspect ratio  t/tau   measured  predicted");
+  // the predicted values are those of series.csv at the same rows
+  const auto csv = lines(slurp(dir + "/series.csv"));
+  char peak[96], end[96];
+  std::snprintf(peak, sizeof peak, "peak          %6.3f  %8.4f  %9.4f", 0.5, 1.5,
+                fields(csv[11])[3]);
+  std::snprintf(end, sizeof end, "end           %6.3f  %8.4f  %9.4f", 1.0, 1.3,
+                fields(csv[21])[3]);
+  CHECK(out[3] == peak);
+  CHECK(out[4] == end);
+  CHECK(fields(csv[11])[3] > 1.0);  // the model has T1s by then
+  CHECK(slurp(dir + "/scene.ini").find("q0 = 0.35499999999999998") != std::string::npos);
+  CHECK(slurp(dir + "/series.meta").find("q0_from_run = 0.35499999999999998") != std::string::npos);
+  // A scene that sets q0 keeps it.
+  r = meanfield(kCases + "from_run.ini --set meanfield.q0=0.3 --from-run " + run + " --out " + dir,
+                true);
+  REQUIRE(r.status == 0);
+  CHECK(lines(r.err)[0] == "q0 = 0.3000 from the scene");
+  // No T1 cycle completed, or no cycle columns: q0 cannot come from the run.
+  {
+    std::ofstream f(run + "/series.csv");
+    f << "t,q,N,t1_cycles,q_reset\n0,0.4,0.5,0,0\n1,0.41,0.4,0,0\n";
+  }
+  r = meanfield(kCases + "from_run.ini --from-run " + run + " --out " + dir);
+  CHECK(r.status == 2);
+  CHECK(r.err.find("series.csv:3: t1_cycles = 0") != std::string::npos);
+  {
+    std::ofstream f(run + "/series.csv");
+    f << "t,q,N\n0,0.4,0.5\n1,0.41,0.4\n";
+  }
+  r = meanfield(kCases + "from_run.ini --from-run " + run + " --out " + dir);
+  CHECK(r.status == 2);
+  CHECK(r.err.find("series.csv:1: no columns 't1_cycles', 'q_reset'") != std::string::npos);
   std::system(("rm -rf " + dir + " " + run).c_str());
 }
 

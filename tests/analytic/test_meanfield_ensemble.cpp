@@ -134,6 +134,27 @@ TEST_CASE("meanfield: ensemble starts from the max-ent law of the ODE", "[analyt
   CHECK(rows[2].strain_angle == Approx(2.0).margin(0.02));
 }
 
+TEST_CASE("meanfield: an ensemble below q0 starts every triangle at q_init", "[analytic]") {
+  // docs/meanfield.md §3.12: the delta law at q_init, the law the ODE's
+  // start below q0 continues into.  No triangle reaches a threshold (>= 1/2)
+  // before t = tau~ ln(1/2 / q_init) = 0.416 tau for q_init = 0.2, so until
+  // then q = q_init e^{t / tau~} exactly, N and U stay, and no T1 happens.
+  tdv_meanfield_scene s = ensemble_scene(20000, 0.6, 0.05);
+  s.q_init = 0.2;
+  s.N_init = 0.5;
+  const double tau_t = s.tau / s.c_q, t_first = tau_t * std::log(0.5 / s.q_init);
+  const auto rows = mft::solve(s);
+  CHECK(rows[0].gamma == 0.0);
+  for (const auto &r : rows) {
+    if (r.t >= t_first) break;
+    CHECK(r.q == Approx(0.2 * std::exp(r.t / tau_t)).epsilon(1e-11));  // a sum of 2e4 terms
+    CHECK(r.N == rows[0].N);
+    CHECK(r.aspect_ratio == 1.0);
+    CHECK(r.gamma == 0.0);
+  }
+  CHECK(rows.back().gamma > 0.0);  // and then the T1s begin
+}
+
 TEST_CASE("meanfield: same seed, same bytes: another seed, other bytes", "[analytic]") {
   tdv_meanfield_scene s = ensemble_scene(3000, 2.0, 0.05);
   s.has_source = 1;  // exercise the orientation drift too

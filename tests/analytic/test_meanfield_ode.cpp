@@ -234,7 +234,62 @@ TEST_CASE("meanfield: ODE error codes", "[analytic]") {
   CHECK(tdv_meanfield_ode(&s, nan_t, 2, rows, &err) == TDV_EINVAL);
   CHECK(tdv_meanfield_ode(&s, bad, 0, rows, &err) == TDV_EINVAL);
   const double good[2] = {0.0, 1.0};
-  s.q_init = 0.2;  // below q0: outside the legal region
+  s.q_init = 0.63;  // above the mean threshold 5/8: no law of that mean
   CHECK(tdv_meanfield_ode(&s, good, 2, rows, &err) == TDV_EPARSE);
   CHECK(std::string(err.msg).find("q_init") != std::string::npos);
+  s.q_init = 0.0;  // qbar would stay 0: no T1 ever
+  CHECK(tdv_meanfield_ode(&s, good, 2, rows, &err) == TDV_EPARSE);
+}
+
+TEST_CASE("meanfield: a start below q0 grows without T1s, then follows the closure",
+          "[analytic]") {
+  // docs/meanfield.md §3.12: below the legal region gamma = 0, so eq:q_dot
+  // is qbar' = qbar c_q / tau and eq:N_dot, eq:U_dot leave Nbar and U alone:
+  // qbar = q_init e^{c_q t / tau} until it reaches q0 at
+  // t* = (tau / c_q) ln(q0 / q_init).  From there the closure takes over;
+  // the equations are autonomous, so the run from q_init is the run from its
+  // own state at any later t1, with U composed: L adds along the common axis,
+  // aspect(t) = aspect(t1) aspect_from_t1(t - t1).  And eq:total-CE does not
+  // depend on qbar(0): the final aspect ratio is 3^{N0 H(N0) / (2 sigma^2)}.
+  tdv_meanfield_scene s = mft::scene();
+  s.q_init = 0.2;
+  s.N_init = 0.5;
+  s.N_angle = 0.3;
+  s.duration = 12.0;
+  s.output_dt = 0.01;
+  const double t_star = s.tau / s.c_q * std::log(s.q0 / s.q_init);  // 0.1843
+  const auto rows = mft::solve(s);
+  int before = 0;
+  for (const auto &r : rows) {
+    if (r.t > t_star) break;
+    before++;
+    CHECK(r.q == Approx(s.q_init * std::exp(s.c_q * r.t / s.tau)).epsilon(1e-10));
+    CHECK(r.gamma == 0.0);
+    CHECK(r.N == Approx(0.5).epsilon(1e-15));
+    CHECK(r.aspect_ratio == 1.0);
+    CHECK(r.lambda == -1e15);
+  }
+  CHECK(before == 19);  // t = 0, 0.01, ..., 0.18
+  // The same run restarted from its state at t1 = 1: a later piece of it.
+  const size_t k1 = 100;
+  REQUIRE(rows[k1].t == Approx(1.0).margin(1e-12));
+  tdv_meanfield_scene later = s;
+  later.q_init = rows[k1].q;
+  later.N_init = rows[k1].N;
+  later.N_angle = rows[k1].theta;
+  later.duration = 2.0;
+  const auto tail = mft::solve(later);
+  for (size_t k = 0; k < tail.size(); k++) {
+    CHECK(tail[k].q == Approx(rows[k1 + k].q).epsilon(1e-8));
+    CHECK(tail[k].N == Approx(rows[k1 + k].N).epsilon(1e-8));
+    CHECK(rows[k1].aspect_ratio * tail[k].aspect_ratio ==
+          Approx(rows[k1 + k].aspect_ratio).epsilon(1e-8));
+  }
+  const double N0 = 0.5, k = 2.0 * s.sigma_phi * s.sigma_phi;
+  CHECK(rows.back().aspect_ratio == Approx(std::exp(kLn3 / k * N0 * (1.5 - 0.25 * N0))).epsilon(1e-6));
+  // q_init = q0 itself: the delta law of the closure's end, grown at once.
+  s.q_init = s.q0;
+  s.duration = 0.05;
+  const auto at_q0 = mft::solve(s);
+  CHECK(at_q0[1].q == Approx(s.q0 * std::exp(s.c_q * 0.01 / s.tau)).epsilon(1e-10));
 }

@@ -26,7 +26,8 @@ bool has(const tdv_err &err, const std::string &text) {
 }  // namespace
 
 TEST_CASE("meanfield: the cases load and resolve", "[unit]") {
-  for (const char *name : {"default", "exact", "source", "feedback", "isogonal", "ensemble"}) {
+  for (const char *name :
+       {"default", "exact", "source", "feedback", "isogonal", "ensemble", "from_run"}) {
     const std::string path = std::string(TDV_SOURCE_DIR) + "/cases/meanfield/" + name + ".ini";
     tdv_meanfield_scene s;
     tdv_err err = {};
@@ -43,6 +44,15 @@ TEST_CASE("meanfield: the cases load and resolve", "[unit]") {
   CHECK(s.sigma_phi == Approx(mft::kPi / 5).epsilon(1e-15));
   CHECK(s.c_q == 2.2);
   CHECK(!s.has_source);
+  // from_run.ini leaves q0 and the initial state to the run
+  const std::string fr = std::string(TDV_SOURCE_DIR) + "/cases/meanfield/from_run.ini";
+  REQUIRE(tdv_meanfield_scene_load(fr.c_str(), &s, &err) == TDV_OK);
+  CHECK(!tdv_meanfield_scene_given(&s, "meanfield", "q0"));
+  CHECK(!tdv_meanfield_scene_given(&s, "meanfield", "q_init"));
+  CHECK(tdv_meanfield_scene_given(&s, "meanfield", "c_q"));
+  REQUIRE(tdv_meanfield_scene_set(&s, "meanfield.q0=0.25", &err) == TDV_OK);
+  CHECK(tdv_meanfield_scene_given(&s, "meanfield", "q0"));
+  CHECK(!tdv_meanfield_scene_given(&s, "meanfield", "no_such_key"));
 }
 
 TEST_CASE("meanfield: the resolved scene loads back to the same values", "[unit]") {
@@ -76,8 +86,9 @@ TEST_CASE("meanfield: bad scenes are TDV_EPARSE at file:line", "[unit]") {
   struct bad {
     const char *text, *expect;
   } cases[] = {
-      // the contract: q_init outside the legal region, N_init outside [0, 1)
-      {"[run]\nseed = 1\n[meanfield]\nq_init = 0.25\n", ":4: [meanfield] q_init = 0.25 outside"},
+      // q_init outside (0, mean q_T1) (below q0 is a start without T1s,
+      // docs/meanfield.md §3.12), N_init outside [0, 1)
+      {"[run]\nseed = 1\n[meanfield]\nq_init = 0\n", ":4: [meanfield] q_init = 0 outside (0, "},
       {"[run]\nseed = 1\n[meanfield]\n\nq_init = 0.63\n", ":5: [meanfield] q_init"},
       // 0.628 is legal for the exact threshold (mean 0.62880), 0.629 is not
       {"[run]\nseed = 1\n[meanfield]\nthreshold = exact\nq_init = 0.629\n", ":5:"},
@@ -116,9 +127,9 @@ TEST_CASE("meanfield: --set overrides are checked like file keys", "[unit]") {
   CHECK(tdv_meanfield_scene_set(&s, "meanfield.N_init=1", &err) == TDV_EPARSE);
   CHECK(has(err, "--set: [meanfield] N_init"));
   s.N_init = 0.5;
-  // legal alone, but it leaves q_init = 0.35 (set before) below q0
-  REQUIRE(tdv_meanfield_scene_set(&s, "meanfield.q_init=0.35", &err) == TDV_OK);
-  CHECK(tdv_meanfield_scene_set(&s, "meanfield.q0=0.4", &err) == TDV_EPARSE);
-  CHECK(has(err, "--set: [meanfield] q_init = 0.35 outside"));
+  // legal alone, but it leaves output_dt = 2 (set before) above the duration
+  REQUIRE(tdv_meanfield_scene_set(&s, "run.output_dt=2", &err) == TDV_OK);
+  CHECK(tdv_meanfield_scene_set(&s, "run.duration=1", &err) == TDV_EPARSE);
+  CHECK(has(err, "--set: [run] output_dt = 2 exceeds duration = 1"));
   CHECK(tdv_meanfield_scene_set(&s, "meanfield.nope=1", &err) == TDV_EPARSE);
 }

@@ -99,12 +99,17 @@ tdv_status tdv_meanfield_scene_load(const char *path, tdv_meanfield_scene *s, td
  *  TDV_EPARSE naming "--set" on error; s may be partly changed then. */
 tdv_status tdv_meanfield_scene_set(tdv_meanfield_scene *s, const char *assignment, tdv_err *err);
 
-/** Checks that need more than one key: q0 < 1/2; q_init strictly inside the
- *  legal region (q0, mean q_T1) of the closure; N_init < 1; output_dt <=
+/** Checks that need more than one key: q0 < 1/2; q_init in (0, mean q_T1)
+ *  (at or below q0 the model starts without T1s, docs/meanfield.md §3.12);
+ *  N_init < 1; output_dt <=
  *  duration; t_on < t_off; U_iso small enough that every threshold stays
  *  above q0 and sigma_phi(phi) > 0.  TDV_EPARSE naming path:line of the
  *  offending key (or "--set"). */
 tdv_status tdv_meanfield_scene_check(const tdv_meanfield_scene *s, tdv_err *err);
+
+/** 1 when [section] key was given, in the file or by --set; 0 when it has
+ *  its default (or the schema has no such key). */
+int tdv_meanfield_scene_given(const tdv_meanfield_scene *s, const char *section, const char *key);
 
 /** Write the resolved scene (tdv_ini_write): loads back to the same values. */
 tdv_status tdv_meanfield_scene_write(FILE *out, const tdv_meanfield_scene *s, tdv_err *err);
@@ -203,7 +208,10 @@ void tdv_meanfield_times(const tdv_meanfield_scene *s, double *t /* [n] */, tdv_
 
 /** Integrate the ODEs (eq:q_dot, eq:N_dot or eq:n_dot_biased with the
  *  feedback source, eq:U_dot) from (q_init, N_init, N_angle) at t[0] and
- *  write rows[k] at t[k] (n >= 1, strictly increasing, finite).  GSL
+ *  write rows[k] at t[k] (n >= 1, strictly increasing, finite).  A q_init
+ *  at or below q0 has no max-ent law: gamma = 0 and qbar grows at c_q / tau
+ *  until it reaches q0 (docs/meanfield.md §3.12); rows there have lambda =
+ *  -1e15, the multiplier's limit -inf capped.  GSL
  *  rk8pd, relative and absolute tolerance 1e-11; the strain-feedback
  *  switching times are integrated up to exactly.  [isogonal] does not enter
  *  (its steady state: tdv_meanfield_isogonal_steady).  TDV_EINVAL (times),
@@ -221,7 +229,8 @@ tdv_status tdv_meanfield_ode(const tdv_meanfield_scene *s, const double *t, tdv_
  *  source.  The T1 strain is (ln 3 / 2) N(kite axis) / M with the kite's
  *  partner drawn from the population (a pool sampled each output interval,
  *  never the triangle itself).  Initial q from the max-ent law of mean
- *  q_init, psi uniform, phi wrapped normal (N_init, N_angle).  One mt19937
+ *  q_init (every triangle at q_init when q_init <= q0), psi uniform, phi
+ *  wrapped normal (N_init, N_angle).  One mt19937
  *  seeded with [run] seed; triangles in index order; same seed, same bytes.
  *  TDV_EINVAL (times, fewer than 2 triangles), TDV_EPARSE (scene check),
  *  TDV_ENOMEM, TDV_ERANGE.  O(M (rows + T1s per triangle)). */

@@ -162,7 +162,10 @@ static void init_triangles(ensemble *e, double lambda, double t0) {
   tdv_idx i;
   for (i = 0; i < e->M; i++) {
     e->psi[i] = M_PI * gsl_rng_uniform(e->rng);
-    e->q_r[i] = draw_q(e, lambda, tdv_meanfield_q_t1(s->threshold, e->psi[i]));
+    /* at or below q0 every triangle starts at q_init (docs/meanfield.md §3.12) */
+    e->q_r[i] = s->q_init <= s->q0
+                    ? s->q_init
+                    : draw_q(e, lambda, tdv_meanfield_q_t1(s->threshold, e->psi[i]));
     /* wrapped normal with <e^{2i phi}> = N_init (app:phi_averaging) */
     if (s->N_init > 0.0)
       set_phi(e, i, s->N_angle + sd * gsl_ran_gaussian_ziggurat(e->rng, 1.0));
@@ -256,11 +259,14 @@ tdv_status tdv_meanfield_ensemble(const tdv_meanfield_scene *s, const double *t,
   if (st != TDV_OK) return st;
   if (s->triangles < 2)
     return TDV_FAIL(err, TDV_EINVAL, "meanfield: ensemble: %d triangles, need >= 2", s->triangles);
-  rate = tdv_meanfield_rate_alloc(s->q0, s->threshold, s->flux, err);
-  if (!rate) return err ? err->code : TDV_ENOMEM;
-  st = tdv_meanfield_rate_at_q(rate, s->q_init, &me, err);
-  tdv_meanfield_rate_free(rate);
-  if (st != TDV_OK) return st;
+  me.lambda = me.gamma = 0.0; /* a start at or below q0: a delta law, no flux */
+  if (s->q_init > s->q0) {
+    rate = tdv_meanfield_rate_alloc(s->q0, s->threshold, s->flux, err);
+    if (!rate) return err ? err->code : TDV_ENOMEM;
+    st = tdv_meanfield_rate_at_q(rate, s->q_init, &me, err);
+    tdv_meanfield_rate_free(rate);
+    if (st != TDV_OK) return st;
+  }
   st = ensemble_alloc(&e, s, err);
   if (st != TDV_OK) return st;
   init_triangles(&e, me.lambda, t[0]);

@@ -9,6 +9,13 @@
  * and no root is solved inside the right-hand side), Nbar and the
  * log-strain L as tensors (x, y).  Does not sample, does not write files.
  *
+ * Below the legal region (q_init <= q0) the closure has no law; there the
+ * T1 rate is 0 (docs/meanfield.md §3.12).  Just above q0 the max-ent flux
+ * is exponentially small and the multiplier huge, a stiff start, so every
+ * qbar below q_entry = qbar(lambda_entry) is integrated directly: y[0] is
+ * qbar, growing at c_q / tau with gamma = 0, until it reaches q_entry, where
+ * the state switches to lambda_entry and the closure takes over.
+ *
  * The closure functions qbar(lambda), tau~ gamma(lambda), qbar'(lambda) are
  * replaced during the integration by Chebyshev series (gsl_cheb) over the
  * lambda-range the trajectory can visit: lambda(t) moves monotonically
@@ -35,6 +42,15 @@
 #define ODE_EPS 1e-11
 #define ODE_H0 1e-6
 #define ODE_MAX_STEPS 1000000
+
+/* Where a start below the legal region enters the closure: lambda_entry =
+   -ODE_ENTRY_EFOLDS / (1/2 - q0), 1/2 the lowest threshold (psi = pi, both
+   threshold choices).  The T1 term of eq:q_dot there, gamma (qT - q0), is
+   at most 4e-18 of the growth term qbar / tau~ (measured for q0 from 0.001
+   to 0.4999, both thresholds and both fluxes; 8e-21 at q0 = 0.3), below
+   the integrator's tolerance and the resolution of qbar, so leaving it out
+   below q_entry changes no digit. */
+#define ODE_ENTRY_EFOLDS 50.0
 
 /* Chebyshev surrogate of the closure: orders tried (doubling), acceptance
    in max-norm relative to the largest value on the range, test points, and
@@ -137,6 +153,9 @@ typedef struct ode_ctx {
   double drive;      /* mean q_T1 - q0: the anisotropy a T1 removes (eq:q_dot) */
   double decay;      /* tdvi_mf_decay */
   double t_side;     /* inside the current piece between feedback switches */
+  int below;         /* qbar < q_entry so far: y[0] is qbar, no T1s */
+  double t_entry;    /* when qbar reaches q_entry */
+  double lambda_entry; /* the multiplier there */
   tdv_status st;     /* first failure inside the right-hand side */
   tdv_err *err;
 } ode_ctx;
@@ -308,7 +327,16 @@ static void source_term(const ode_ctx *c, double t, double qbar, const double *y
 static int ode_rhs(double t, const double y[], double dydt[], void *vctx) {
   ode_ctx *c = vctx;
   double v[FN_COUNT], gamma, qdot, N, h, src[2];
-  tdv_status st = closure_eval(c, y[0], v);
+  tdv_status st;
+  if (c->below) { /* eq:q_dot with gamma = 0; Nbar moved by the source alone */
+    dydt[0] = y[0] * c->rate_scale;
+    source_term(c, t, y[0], y, src);
+    dydt[1] = src[0];
+    dydt[2] = src[1];
+    dydt[3] = dydt[4] = 0.0;
+    return GSL_SUCCESS;
+  }
+  st = closure_eval(c, y[0], v);
   if (st != TDV_OK) {
     if (c->st == TDV_OK) c->st = st;
     return GSL_EBADFUNC;
@@ -332,13 +360,26 @@ static int ode_rhs(double t, const double y[], double dydt[], void *vctx) {
 /* ---- integration ---- */
 
 static tdv_status fill_row(ode_ctx *c, double t, const double *y, tdv_meanfield_row *row) {
-  double v[FN_COUNT];
-  tdv_status st = closure_eval(c, y[0], v);
+  double v[FN_COUNT], lambda = y[0];
+  tdv_status st = TDV_OK;
+  if (!c->below) {
+    st = closure_eval(c, y[0], v);
+  } else if (y[0] > c->s->q0) { /* the law of this mean, its flux below 1e-19 */
+    tdv_meanfield_maxent me;
+    st = tdv_meanfield_rate_at_q(c->rate, y[0], &me, c->err);
+    v[FN_QBAR] = y[0];
+    v[FN_GAMMA] = me.gamma;
+    lambda = me.lambda;
+  } else { /* no max-ent law: the multiplier's limit -inf, capped */
+    v[FN_QBAR] = y[0];
+    v[FN_GAMMA] = 0.0;
+    lambda = -TDVI_MF_LAMBDA_MAX;
+  }
   if (st != TDV_OK) return st;
   row->t = t;
   row->q = v[FN_QBAR];
   row->gamma = v[FN_GAMMA] * c->rate_scale;
-  row->lambda = y[0];
+  row->lambda = lambda;
   tdvi_mf_row_tensors(row, y[1], y[2], y[3], y[4]);
   return tdvi_mf_row_check(row, "meanfield: ode", c->err);
 }
@@ -355,11 +396,31 @@ static tdv_status advance(ode_ctx *c, gsl_odeiv2_driver *d, double *t, double t_
                   gsl_strerror(gs));
 }
 
+static tdv_status reset_driver(ode_ctx *c, gsl_odeiv2_driver *d) {
+  if (gsl_odeiv2_driver_reset(d) != GSL_SUCCESS)
+    return TDV_FAIL(c->err, TDV_EGSL, "meanfield: ode: driver reset");
+  return TDV_OK;
+}
+
+/* The ends of the pieces of (tc, tk]: the feedback's switching times, the
+ * entry into the closure of a start below it, then tk; ascending. */
+static int piece_ends(const ode_ctx *c, double tc, double tk, double ends[4]) {
+  int n = tdvi_mf_source_breaks(c->s, tc, tk, ends), i;
+  if (c->below && c->t_entry > tc && c->t_entry < tk) {
+    for (i = n; i > 0 && ends[i - 1] > c->t_entry; i--) ends[i] = ends[i - 1];
+    ends[i] = c->t_entry;
+    n++;
+  }
+  ends[n++] = tk;
+  return n;
+}
+
 /* Integrate output interval by interval, each cut into pieces at the
- * feedback's switching times.  Within a piece the switch state is that of
- * its midpoint, also for the integrator stages that land on its ends, so
- * no step straddles a jump; where the state changes, the driver restarts
- * its step control. */
+ * feedback's switching times and at the entry into the closure.  Within a
+ * piece the switch state is that of its midpoint, also for the integrator
+ * stages that land on its ends, so no step straddles a jump; where the
+ * state changes, the driver restarts its step control.  At the entry the
+ * state qbar = q_entry becomes its multiplier. */
 static tdv_status integrate(ode_ctx *c, gsl_odeiv2_driver *d, const double *t, tdv_idx n, double *y,
                             tdv_meanfield_row *rows) {
   double tc = t[0];
@@ -367,17 +428,23 @@ static tdv_status integrate(ode_ctx *c, gsl_odeiv2_driver *d, const double *t, t
   tdv_idx k;
   tdv_status st = fill_row(c, tc, y, &rows[0]);
   for (k = 1; st == TDV_OK && k < n; k++) {
-    double ends[3];
-    int ne = tdvi_mf_source_breaks(c->s, tc, t[k], ends), j;
-    ends[ne++] = t[k];
+    double ends[4];
+    int ne = piece_ends(c, tc, t[k], ends), j;
     for (j = 0; st == TDV_OK && j < ne; j++) {
       c->t_side = 0.5 * (tc + ends[j]);
       if (feedback_on(c->s, c->t_side) != on) {
         on = !on;
-        if (gsl_odeiv2_driver_reset(d) != GSL_SUCCESS)
-          st = TDV_FAIL(c->err, TDV_EGSL, "meanfield: ode: driver reset");
+        st = reset_driver(c, d);
       }
       if (st == TDV_OK) st = advance(c, d, &tc, ends[j], y);
+      if (st == TDV_OK && c->below && tc >= c->t_entry) {
+        /* lambda moves at ~lambda^2 qbar c_q / tau there: restart from the
+           initial step, not the long steps of the smooth growth before */
+        c->below = 0;
+        y[0] = c->lambda_entry;
+        if (gsl_odeiv2_driver_reset_hstart(d, ODE_H0) != GSL_SUCCESS)
+          st = TDV_FAIL(c->err, TDV_EGSL, "meanfield: ode: driver reset");
+      }
     }
     if (st == TDV_OK) st = fill_row(c, t[k], y, &rows[k]);
   }
@@ -404,7 +471,13 @@ tdv_status tdv_meanfield_ode(const tdv_meanfield_scene *s, const double *t, tdv_
   c.decay = tdvi_mf_decay(s);
   c.st = TDV_OK;
   c.err = err;
-  st = tdv_meanfield_rate_at_q(c.rate, s->q_init, &me, err);
+  st = tdv_meanfield_rate_at_lambda(c.rate, -ODE_ENTRY_EFOLDS / (0.5 - s->q0), &me, err);
+  c.below = st == TDV_OK && s->q_init < me.qbar;
+  if (c.below) { /* qbar = q_init e^{(t - t0) c_q / tau} reaches q_entry at t_entry */
+    c.t_entry = t[0] + log(me.qbar / s->q_init) / c.rate_scale;
+  } else if (st == TDV_OK) {
+    st = tdv_meanfield_rate_at_q(c.rate, s->q_init, &me, err);
+  }
   if (st != TDV_OK) {
     tdv_meanfield_rate_free(c.rate);
     return st;
@@ -414,7 +487,8 @@ tdv_status tdv_meanfield_ode(const tdv_meanfield_scene *s, const double *t, tdv_
     tdv_meanfield_rate_free(c.rate);
     return st;
   }
-  y[0] = me.lambda;
+  c.lambda_entry = me.lambda;
+  y[0] = c.below ? s->q_init : me.lambda;
   y[1] = s->N_init * cos(2.0 * s->N_angle);
   y[2] = s->N_init * sin(2.0 * s->N_angle);
   y[3] = y[4] = 0.0;

@@ -44,7 +44,7 @@ static const tdv_ini_key keys[] = {
     {"run", "output_dt", TDV_INI_DOUBLE, OFF(output_dt), 1e-9, 1e6, NULL, 0,
      "time between rows of series.csv, tau"},
     {"meanfield", "q_init", TDV_INI_DOUBLE, OFF(q_init), 0, 1, NULL, 0,
-     "qbar(0), strictly between q0 and the mean threshold"},
+     "qbar(0), in (0, mean threshold); at or below q0 no T1s until qbar reaches q0"},
     {"meanfield", "N_init", TDV_INI_DOUBLE, OFF(N_init), 0, 1, NULL, 0, "|Nbar(0)|, in [0, 1)"},
     {"meanfield", "N_angle", TDV_INI_DOUBLE, OFF(N_angle), -7, 7, NULL, 0,
      "axis of Nbar(0), radians"},
@@ -153,19 +153,28 @@ tdv_status tdv_meanfield_scene_write(FILE *out, const tdv_meanfield_scene *s, td
   return tdv_ini_write(out, &schema, s, err);
 }
 
+/* The line entry of [section] key: > 0 its line in the file, -1 given by
+   --set, 0 not given (also for a name the schema lacks). */
+static int given_at(const tdv_meanfield_scene *s, const char *section, const char *key) {
+  size_t i;
+  for (i = 0; i < sizeof keys / sizeof keys[0]; i++)
+    if (!strcmp(keys[i].section, section) && !strcmp(keys[i].name, key)) return s->line[i];
+  return 0;
+}
+
+int tdv_meanfield_scene_given(const tdv_meanfield_scene *s, const char *section, const char *key) {
+  return given_at(s, section, key) != 0;
+}
+
 /* Where key k was given, for messages: "path:line", "--set" or "path". */
 static const char *where(const tdv_meanfield_scene *s, const char *section, const char *key,
                          char *buf, size_t cap) {
-  size_t i;
-  for (i = 0; i < sizeof keys / sizeof keys[0]; i++) {
-    if (strcmp(keys[i].section, section) || strcmp(keys[i].name, key)) continue;
-    if (s->line[i] > 0) {
-      snprintf(buf, cap, "%s:%d", s->path, s->line[i]);
-      return buf;
-    }
-    if (s->line[i] < 0) return "--set";
-  }
-  snprintf(buf, cap, "%s", s->path);
+  const int line = given_at(s, section, key);
+  if (line < 0) return "--set";
+  if (line > 0)
+    snprintf(buf, cap, "%s:%d", s->path, line);
+  else
+    snprintf(buf, cap, "%s", s->path);
   return buf;
 }
 
@@ -204,10 +213,11 @@ tdv_status tdv_meanfield_scene_check(const tdv_meanfield_scene *s, tdv_err *err)
   if (!(s->q0 > 0.0 && s->q0 < 0.5))
     CHECK_FAIL("meanfield", "q0", "[meanfield] q0 = %g outside (0, 1/2), below every threshold",
                s->q0);
-  if (!(s->q_init > s->q0 && s->q_init < qt1))
-    CHECK_FAIL("meanfield", "q_init",
-               "[meanfield] q_init = %g outside the legal region (q0, mean q_T1) = (%g, %.6g)",
-               s->q_init, s->q0, qt1);
+  /* Below the legal region (q0, mean q_T1) the start is a delta law with no
+     T1s (docs/meanfield.md §3.12); above it the closure has no law. */
+  if (!(s->q_init > 0.0 && s->q_init < qt1))
+    CHECK_FAIL("meanfield", "q_init", "[meanfield] q_init = %g outside (0, mean q_T1) = (0, %.6g)",
+               s->q_init, qt1);
   if (!(s->N_init >= 0.0 && s->N_init < 1.0))
     CHECK_FAIL("meanfield", "N_init", "[meanfield] N_init = %g outside [0, 1)", s->N_init);
   if (!(s->output_dt <= s->duration))
