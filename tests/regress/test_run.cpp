@@ -162,6 +162,9 @@ TEST_CASE("[passive] ring_rate is rate unless given; the new [flatten] keys defa
   CHECK(given.passive_rate == 6.0);
   CHECK(given.boundary_target == TDV_BOUNDARY_TARGET_FACE);
   CHECK(tdv_scene_set(&given, "flatten.boundary_target=outer", &err) == TDV_EPARSE);
+  // relax = inf, the paper's exact reset, is accepted (its range ends at inf)
+  REQUIRE(tdv_scene_set(&given, "flatten.relax=inf", &err) == TDV_OK);
+  CHECK(std::isinf(given.relax));
 }
 
 TEST_CASE("an unperturbed, unsheared lattice is a fixed point", "[regress][run]") {

@@ -70,7 +70,7 @@ static const tdv_ini_key keys[] = {
      "0: exact in-circle criterion; > 0: flip when signed interface length <= value"},
     {"t1", "refractory", TDV_INI_INT, OFF(t1_refractory), 0, 1e9, NULL, 0,
      "steps before a flipped edge may flip again"},
-    {"flatten", "relax", TDV_INI_DOUBLE, OFF(relax), 0, 1e12, NULL, TDV_INI_ALLOW_INF,
+    {"flatten", "relax", TDV_INI_DOUBLE, OFF(relax), 0, INFINITY, NULL, TDV_INI_ALLOW_INF,
      "intrinsic-to-geometric relaxation rate, 1/tau (inf: exact reset)"},
     {"flatten", "mu_area", TDV_INI_DOUBLE, OFF(mu_area), 0, 1e3, NULL, 0,
      "modulus of the pull of every triangle area toward sqrt(3)/4"},
