@@ -1,0 +1,117 @@
+#!/bin/sh
+# free_patch.sh OUT [TDV] [sizes|switches] -- the free-patch study of
+# docs/free_patch.md.  Runs tdv on sheared lattices (s = 0.3, 5 tau, a row
+# every 10 steps), one process at a time, into OUT/<campaign>/<run>/, and
+# prints two markdown tables made from the runs' own series.csv (every
+# number is a column tdv wrote, or a mean of rows of one):
+#   sizes     30x20 (seeds 1-6), 60x40 (1-3), 120x80 (1-2), both [passive]
+#             ring modes, the default scene otherwise (about 8 minutes);
+#   switches  60x40, seeds 1-3, the default scene with one modelling choice
+#             changed at a time (about 6 minutes).
+# Per run: the peak of elongation and aspect_ratio (first row of the largest
+# value) and its time, their means over the reference's window (rows at
+# steps 450, 460, ..., 490: t = 2.25-2.45 tau, reference_code.md §7) and
+# their value at 5 tau; the fall-back rate ln(aspect peak / aspect at 5) /
+# (t_end - t_peak); the flip-weighted mean of t1_Nx over t > 1.5 tau (the
+# axis of the late T1s: < 0 shortens x); N at 2.5 tau; and the patch
+# columns at the end.  A run that fails (exit 1) is kept up to its last good
+# row: its end time says where it stopped.
+#   long      30x20, seeds 1-4, 15 tau, both ring modes (about 2 minutes).
+set -eu
+out=${1:?usage: free_patch.sh OUT [TDV] [sizes|switches]}
+tdv=${2:-build/release/tdv}
+campaign=${3:-sizes}
+common="--set output.pictures=0 --set initial.shear=0.3 --set run.duration=5 --set run.output_every=10"
+rows=$out/$campaign/rows.tsv
+mkdir -p "$out/$campaign"
+: >"$rows"
+
+# run GROUP SEED NX NY [--set ...]: one run, its numbers appended to $rows.
+run() {
+  group=$1 seed=$2 nx=$3 ny=$4
+  shift 4
+  dir=$out/$campaign/$(echo "$group" | tr ' =' '_-')_seed$seed
+  # shellcheck disable=SC2086 # $common is a list of arguments
+  "$tdv" run cases/default.ini --out "$dir" $common --set initial.nx="$nx" \
+    --set initial.ny="$ny" --set run.seed="$seed" "$@" 2>/dev/null || [ $? -eq 1 ]
+  awk -F, -v group="$group" -v seed="$seed" '
+    NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    function at(k) { return $(c[k]) }
+    {
+      t = at("t"); e = at("elongation"); a = at("aspect_ratio")
+      if (e > pe) { pe = e; tpe = t }
+      if (a > pa) { pa = a; tpa = t }
+      if (at("step") >= 450 && at("step") <= 490) { ew += e; aw += a; nw++ }
+      if (t > 2.4999 && t < 2.5001) N25 = at("N")
+      if (t > 1.5) { d = at("t1_total") - last; nf += d; sx += at("t1_Nx") * d }
+      last = at("t1_total")
+      if (NR == 2) P0 = at("perimeter")
+      tend = t; e5 = e; a5 = a; P5 = at("perimeter"); I5 = at("isoperimetric"); r5 = at("ring_fraction")
+      b5 = at("boundary_active"); o5 = at("boundary_obtuse"); g5 = at("boundary_angle")
+      q5 = at("q_reset"); cells = at("cells")
+    }
+    END {
+      OFS = "\t"
+      print group, seed, cells, pe, tpe, ew / nw, e5, pa, tpa, aw / nw, a5,
+            log(pa / a5) / (tend - tpa), sx / nf, N25, P0, P5, I5, r5, b5, o5,
+            g5 * 180 / 3.141592653589793, q5, tend
+    }' "$dir/series.csv" >>"$rows"
+}
+
+case $campaign in
+  sizes)
+    for ring in static dynamic; do
+      for seed in 1 2 3 4 5 6; do run "30x20 $ring" "$seed" 30 20 --set passive.ring=$ring; done
+      for seed in 1 2 3; do run "60x40 $ring" "$seed" 60 40 --set passive.ring=$ring; done
+      for seed in 1 2; do run "120x80 $ring" "$seed" 120 80 --set passive.ring=$ring; done
+    done
+    ;;
+  switches)
+    for seed in 1 2 3; do
+      run "reference (default)" "$seed" 60 40
+      run "ring=dynamic" "$seed" 60 40 --set passive.ring=dynamic
+      run "boundary_target=face" "$seed" 60 40 --set flatten.boundary_target=face
+      run "ring_rate=0" "$seed" 60 40 --set passive.ring_rate=0
+      run "ring_rate=24" "$seed" 60 40 --set passive.ring_rate=24
+      run "mu_area=0" "$seed" 60 40 --set flatten.mu_area=0
+      run "mu_area=0.1" "$seed" 60 40 --set flatten.mu_area=0.1
+      run "T1 0.06, refractory 20" "$seed" 60 40 --set t1.threshold=0.06 --set t1.refractory=20
+      run "relax=inf" "$seed" 60 40 --set flatten.relax=inf
+    done
+    ;;
+  long)
+    for ring in static dynamic; do
+      for seed in 1 2 3 4; do
+        run "30x20 $ring, 15 tau" "$seed" 30 20 --set run.duration=15 --set passive.ring=$ring
+      done
+    done
+    ;;
+  *)
+    echo "free_patch.sh: unknown campaign $campaign" >&2
+    exit 2
+    ;;
+esac
+
+echo "| run | seed | cells | end t | elong. peak (t) | elong. 2.25-2.45 | elong. end | aspect peak (t) | aspect 2.25-2.45 | aspect end | fall-back /tau | late T1 axis | N 2.5 | P 0 | P end | iso end | ring end | active at bdry end | obtuse bdry end | corner angle end | q_reset end |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+awk -F'\t' '{ printf "| %s | %d | %d | %.2f | %.3f (%.2f) | %.3f | %.3f | %.3f (%.2f) | %.3f | %.3f | %.3f | %+.3f | %.3f | %.1f | %.1f | %.3f | %.3f | %.3f | %.3f | %.1f | %.3f |\n",
+  $1, $2, $3, $23, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17, $18, $19, $20, $21, $22 }' "$rows"
+echo
+echo "Means over the seeds of each group (the spread is the sample standard deviation):"
+echo
+echo "| group | runs | elong. peak | elong. 2.25-2.45 | elong. end | aspect peak | aspect 2.25-2.45 | aspect end | fall-back /tau | late T1 axis |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
+awk -F'\t' '
+  { g = $1; if (!(g in n)) order[++ng] = g; n[g]++
+    split("4 6 7 8 10 11 12 13", col, " ")
+    for (k = 1; k <= 8; k++) { s[g, k] += $(col[k]); s2[g, k] += $(col[k]) * $(col[k]) } }
+  END {
+    for (i = 1; i <= ng; i++) {
+      g = order[i]; line = sprintf("| %s | %d", g, n[g])
+      for (k = 1; k <= 8; k++) {
+        m = s[g, k] / n[g]; v = n[g] > 1 ? (s2[g, k] - n[g] * m * m) / (n[g] - 1) : 0
+        line = line sprintf(k == 8 ? " | %+.3f +- %.3f" : " | %.3f +- %.3f", m, v > 0 ? sqrt(v) : 0)
+      }
+      print line " |"
+    }
+  }' "$rows"
