@@ -170,41 +170,25 @@ TEST_CASE("flatten defaults and option checks", "[unit][flatten]") {
   tdv_flatten_ws_free(nullptr);
 }
 
-TEST_CASE("targets are the mean of the two half-edges, boundary included",
+TEST_CASE("targets: the mean of the two half-edges; a boundary edge's as boundary_target says",
           "[unit][flatten]") {
   tdvt::mesh_ptr m = tdvt::build(tdvt::lattice(4, 3, 1.0));
   REQUIRE(m);
   fields_ptr f(tdv_fields_alloc(2 * m->ne, nullptr));
   for (tdv_idx h = 0; h < f->nhe; h++) f->T[h] = 1.0 + 0.25 * (h % 3);
-  std::vector<double> lbar(m->ne);
+  std::vector<double> lbar(m->ne), face(m->ne);
   REQUIRE(tdv_flatten_targets(m.get(), f.get(), TDV_BOUNDARY_TARGET_MEAN, lbar.data(), nullptr) == TDV_OK);
-  for (tdv_idx e = 0; e < m->ne; e++)
-    CHECK(lbar[e] == 0.5 * (f->T[2 * e] + f->T[2 * e + 1]));
-  tdv_err err{};
-  f->T[5] = -f->T[4] - 1.0;  // a negative mean on edge 2
-  CHECK(tdv_flatten_targets(m.get(), f.get(), TDV_BOUNDARY_TARGET_MEAN, lbar.data(), &err) == TDV_EINVAL);
-  CHECK(std::string(err.msg).find("edge 2") != std::string::npos);
-  fields_ptr small(tdv_fields_alloc(2, nullptr));
-  CHECK(tdv_flatten_targets(m.get(), small.get(), TDV_BOUNDARY_TARGET_MEAN, lbar.data(), &err) == TDV_EINVAL);
-}
-
-TEST_CASE("a face boundary target is its face's half-edge; interior edges keep the mean",
-          "[unit][flatten]") {
-  tdvt::mesh_ptr m = tdvt::build(tdvt::lattice(4, 3, 1.0));
-  REQUIRE(m);
-  fields_ptr f(tdv_fields_alloc(2 * m->ne, nullptr));
-  for (tdv_idx h = 0; h < f->nhe; h++) f->T[h] = 1.0 + 0.25 * (h % 3);
-  std::vector<double> lbar(m->ne);
-  REQUIRE(tdv_flatten_targets(m.get(), f.get(), TDV_BOUNDARY_TARGET_FACE, lbar.data(), nullptr) ==
+  REQUIRE(tdv_flatten_targets(m.get(), f.get(), TDV_BOUNDARY_TARGET_FACE, face.data(), nullptr) ==
           TDV_OK);
   int boundary = 0;
   for (tdv_idx e = 0; e < m->ne; e++) {
+    CHECK(lbar[e] == 0.5 * (f->T[2 * e] + f->T[2 * e + 1]));  // mean: every edge
     if (tdv_mesh_edge_interior(m.get(), e)) {
-      CHECK(lbar[e] == 0.5 * (f->T[2 * e] + f->T[2 * e + 1]));
-    } else {
+      CHECK(face[e] == lbar[e]);
+    } else {  // face: the half-edge with the face, here different from the mean
       const tdv_idx inner = m->he_face[2 * e] != TDV_NONE ? 2 * e : 2 * e + 1;
-      CHECK(lbar[e] == f->T[inner]);
-      CHECK(lbar[e] != 0.5 * (f->T[2 * e] + f->T[2 * e + 1]));  // the two differ here
+      CHECK(face[e] == f->T[inner]);
+      CHECK(face[e] != lbar[e]);
       boundary++;
     }
   }
@@ -212,6 +196,11 @@ TEST_CASE("a face boundary target is its face's half-edge; interior edges keep t
   tdv_err err{};
   CHECK(tdv_flatten_targets(m.get(), f.get(), (tdv_boundary_target)2, lbar.data(), &err) ==
         TDV_EINVAL);
+  f->T[5] = -f->T[4] - 1.0;  // a negative mean on edge 2
+  CHECK(tdv_flatten_targets(m.get(), f.get(), TDV_BOUNDARY_TARGET_MEAN, lbar.data(), &err) == TDV_EINVAL);
+  CHECK(std::string(err.msg).find("edge 2") != std::string::npos);
+  fields_ptr small(tdv_fields_alloc(2, nullptr));
+  CHECK(tdv_flatten_targets(m.get(), small.get(), TDV_BOUNDARY_TARGET_MEAN, lbar.data(), &err) == TDV_EINVAL);
 }
 
 TEST_CASE("compatible targets make flattening a no-op", "[unit][flatten]") {
