@@ -86,12 +86,14 @@ typedef struct fuzz_target {
   void (*defaults)(void *);  /* valid defaults over a zeroed struct */
 } fuzz_target;
 
-/* The scene of `tdv run`, with its kind-dependent default resolved (the
-   unresolved sentinel is deliberately outside the key's range). */
+/* The scene of `tdv run`, with its defaults that depend on other keys
+   resolved (the unresolved sentinels are deliberately outside the keys'
+   ranges). */
 static void scene_defaults(void *p) {
   tdv_scene *sc = p;
   *sc = tdv_scene_default();
   sc->noise = 0.1;
+  sc->ring_rate = sc->passive_rate;
 }
 
 static const fuzz_target targets[] = {
