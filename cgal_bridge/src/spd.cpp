@@ -397,6 +397,10 @@ struct tdvcg_spd {
   int64_t setups = 0, solves_since_setup = 0;
   double fresh_rate = -1; /* of the first solve after the build; -1: none */
   bool stale = true;      /* rebuild at the next call */
+  /* The matrix and points of the build, kept so that tdvcg_spd_restore can
+   * rebuild the same hierarchy in another handle (tdvcg_spd_save). */
+  std::vector<int32_t> src_ptr, src_col;
+  std::vector<double> src_val, src_xy;
   /* The pattern of the previous call, and for each block the position of
    * its transpose (the symmetry check); the next pattern's while checked. */
   std::vector<int32_t> ptr, col, tpos, tpos_new;
@@ -497,6 +501,11 @@ tdvcg_status build(tdvcg_spd &s, const bview &K, const double *xy, tdvcg_error *
   s.setups++;
   s.solves_since_setup = 0;
   s.fresh_rate = -1;
+  const size_t nnz = (size_t)K.ptr[K.n];
+  s.src_ptr.assign(K.ptr, K.ptr + K.n + 1);
+  s.src_col.assign(K.col, K.col + nnz);
+  s.src_val.assign(K.val, K.val + 4 * nnz);
+  s.src_xy.assign(xy, xy + 2 * (size_t)K.n);
   return TDVCG_OK;
 }
 
@@ -679,6 +688,59 @@ tdvcg_spd *tdvcg_spd_alloc(tdvcg_error *err) noexcept {
 void tdvcg_spd_free(tdvcg_spd *s) noexcept { delete s; }
 
 int64_t tdvcg_spd_setups(const tdvcg_spd *s) noexcept { return s ? s->setups : 0; }
+
+tdvcg_status tdvcg_spd_save(const tdvcg_spd *s, tdvcg_spd_state *state, int32_t *row_ptr,
+                            int32_t *cols, double *vals, double *xy,
+                            tdvcg_error *err) noexcept {
+  if (!s || !state) return tdvcg_fail(err, TDVCG_EINVAL, "spd: NULL handle or state");
+  std::memset(state, 0, sizeof *state);
+  state->np = s->np;
+  state->nnz = s->np > 0 ? (int32_t)s->src_col.size() : 0;
+  state->setups = s->setups;
+  state->solves_since_setup = s->solves_since_setup;
+  state->fresh_rate = s->fresh_rate;
+  state->stale = s->stale ? 1 : 0;
+  if (state->np == 0 || !row_ptr || !cols || !vals || !xy) return TDVCG_OK;
+  std::memcpy(row_ptr, s->src_ptr.data(), s->src_ptr.size() * sizeof *row_ptr);
+  std::memcpy(cols, s->src_col.data(), s->src_col.size() * sizeof *cols);
+  std::memcpy(vals, s->src_val.data(), s->src_val.size() * sizeof *vals);
+  std::memcpy(xy, s->src_xy.data(), s->src_xy.size() * sizeof *xy);
+  return TDVCG_OK;
+}
+
+tdvcg_status tdvcg_spd_restore(tdvcg_spd *s, const tdvcg_spd_state *state,
+                               const int32_t *row_ptr, const int32_t *cols,
+                               const double *vals, const double *xy,
+                               tdvcg_error *err) noexcept {
+  if (!s || !state) return tdvcg_fail(err, TDVCG_EINVAL, "spd: NULL handle or state");
+  if (state->np < 0 || state->np > INT32_MAX / 4 || state->solves_since_setup < 0 ||
+      state->setups < 0 || (state->np > 0 && (!row_ptr || !cols || !vals || !xy)))
+    return tdvcg_fail(err, TDVCG_EINVAL, "spd: bad saved state (np %d)", state->np);
+  return tdvcg_guarded(err, [&]() {
+    s->stale = true; /* until the build succeeds */
+    if (state->np > 0) {
+      const int32_t np = state->np;
+      if (row_ptr[np] != state->nnz)
+        return tdvcg_fail(err, TDVCG_EINVAL, "spd: saved matrix has %d blocks, not %d",
+                          row_ptr[np], state->nnz);
+      for (size_t j = 0; j < 2 * (size_t)np; j++)
+        if (!std::isfinite(xy[j]))
+          return tdvcg_fail(err, TDVCG_EINVAL, "spd: saved point %zu not finite", j);
+      tdvcg_status st = check_matrix(*s, np, row_ptr, cols, vals, err);
+      if (st != TDVCG_OK) return st;
+      const bview K = {np, row_ptr, cols, s->dpos.data(), vals, s->dinv.data()};
+      if ((st = build(*s, K, xy, err)) != TDVCG_OK) return st;
+    } else {
+      s->lv.clear();
+      s->np = 0;
+    }
+    s->setups = state->setups;
+    s->solves_since_setup = state->solves_since_setup;
+    s->fresh_rate = state->fresh_rate;
+    s->stale = state->np == 0 || state->stale != 0;
+    return TDVCG_OK;
+  });
+}
 
 tdvcg_status tdvcg_spd_solve(tdvcg_spd *s, int32_t np, const int32_t *row_ptr,
                              const int32_t *cols, const double *vals,

@@ -326,6 +326,146 @@ TEST_CASE("spd rebuild rules", "[bridge][spd]") {
   }
 }
 
+namespace {
+// The network after time step t of a slow drift (1 % of a spacing), as the
+// flattening's matrices change from step to step.
+void drift(network &net, int t) {
+  for (int v = 0; v < net.np; v++) {
+    net.xy[2 * v] += 0.01 * wobble(3 * v + t);
+    net.xy[2 * v + 1] += 0.01 * wobble(3 * v + t + 1);
+  }
+  for (size_t k = 0; k < net.vals.size(); k += 4) {
+    double ux, uy;
+    net.unit(net.cols[k] / 2, net.cols[k + 2] / 2, ux, uy);
+    net.vals[k] = ux;
+    net.vals[k + 1] = uy;
+    net.vals[k + 2] = -ux;
+    net.vals[k + 3] = -uy;
+  }
+  net.assemble(1e-6);
+}
+
+// A saved handle: its state and build inputs.
+struct saved_spd {
+  tdvcg_spd_state st{};
+  std::vector<int32_t> ptr, cols;
+  std::vector<double> vals, xy;
+};
+
+saved_spd save(const tdvcg_spd *h) {
+  saved_spd s;
+  REQUIRE(tdvcg_spd_save(h, &s.st, nullptr, nullptr, nullptr, nullptr, nullptr) == TDVCG_OK);
+  s.ptr.resize((size_t)s.st.np + 1);
+  s.cols.resize((size_t)s.st.nnz);
+  s.vals.resize(4 * (size_t)s.st.nnz);
+  s.xy.resize(2 * (size_t)s.st.np);
+  REQUIRE(tdvcg_spd_save(h, &s.st, s.ptr.data(), s.cols.data(), s.vals.data(), s.xy.data(),
+                         nullptr) == TDVCG_OK);
+  return s;
+}
+} // namespace
+
+TEST_CASE("spd save and restore: the restored handle gives the same bits from there on",
+          "[bridge][spd]") {
+  // One handle solves 70 drifting systems (builds at solves 1, 33 and 65 by
+  // the every-32 rule).  Saved after solve j and restored into a new
+  // handle, the copy must give the bits of the original at every later
+  // solve: after no solve (j = 0, nothing built), just after a build (1,
+  // 33), just before one (32), between (47).  A new handle without the
+  // restore gives other bits (the hierarchy changes CG's iterates at
+  // round-off), so the comparison can fail.
+  const int total = 70;
+  std::vector<std::vector<double>> reference;
+  network base(20);
+  {
+    network net = base;
+    spd_ptr h(tdvcg_spd_alloc(nullptr));
+    for (int t = 0; t < total; t++) {
+      drift(net, t);
+      std::vector<double> x(2 * net.np, 0.0);
+      REQUIRE(net.solve(h.get(), 1e-6, 500, x.data(), nullptr, nullptr) == TDVCG_OK);
+      reference.push_back(x);
+    }
+    CHECK(tdvcg_spd_setups(h.get()) == 3);
+  }
+  for (int j : {0, 1, 32, 33, 47}) {
+    network net = base;
+    spd_ptr h(tdvcg_spd_alloc(nullptr));
+    for (int t = 0; t < j; t++) {
+      drift(net, t);
+      std::vector<double> x(2 * net.np, 0.0);
+      REQUIRE(net.solve(h.get(), 1e-6, 500, x.data(), nullptr, nullptr) == TDVCG_OK);
+    }
+    const saved_spd s = save(h.get());
+    CHECK(s.st.np == (j == 0 ? 0 : net.np));
+    CHECK(s.st.setups == (j == 0 ? 0 : j <= 32 ? 1 : 2));
+    CHECK(s.st.solves_since_setup == (j == 0 ? 0 : j <= 32 ? j : j - 32));
+    spd_ptr copy(tdvcg_spd_alloc(nullptr)), bare(tdvcg_spd_alloc(nullptr));
+    tdvcg_error err{};
+    REQUIRE(tdvcg_spd_restore(copy.get(), &s.st, s.ptr.data(), s.cols.data(), s.vals.data(),
+                              s.xy.data(), &err) == TDVCG_OK);
+    CHECK(tdvcg_spd_setups(copy.get()) == s.st.setups);
+    int differ = 0;
+    for (int t = j; t < total; t++) {
+      drift(net, t);
+      std::vector<double> x(2 * net.np, 0.0), y(2 * net.np, 0.0);
+      REQUIRE(net.solve(copy.get(), 1e-6, 500, x.data(), nullptr, nullptr) == TDVCG_OK);
+      REQUIRE(net.solve(bare.get(), 1e-6, 500, y.data(), nullptr, nullptr) == TDVCG_OK);
+      CHECK(x == reference[t]);
+      differ += y != reference[t];
+    }
+    CHECK(tdvcg_spd_setups(copy.get()) == 3);
+    if (j == 33 || j == 47) CHECK(differ > 0);
+  }
+}
+
+TEST_CASE("spd restore keeps a stale mark, and refuses bad input", "[bridge][spd]") {
+  // After a slow solve the saved state says stale: the restored handle
+  // rebuilds at its next call, as the original does, and they agree.
+  network net(24), shifted(24);
+  for (int v = 0; v < shifted.np; v++) {
+    shifted.diag(v)[0] += 10;
+    shifted.diag(v)[3] += 10;
+  }
+  spd_ptr h(tdvcg_spd_alloc(nullptr)), copy(tdvcg_spd_alloc(nullptr));
+  std::vector<double> x(2 * net.np, 0.0), y(2 * net.np, 0.0);
+  REQUIRE(shifted.solve(h.get(), 1e-8, 500, x.data(), nullptr, nullptr) == TDVCG_OK);
+  std::fill(x.begin(), x.end(), 0.0);
+  REQUIRE(net.solve(h.get(), 1e-8, 500, x.data(), nullptr, nullptr) == TDVCG_OK);
+  saved_spd s = save(h.get());
+  CHECK(s.st.stale == 1);
+  tdvcg_error err{};
+  REQUIRE(tdvcg_spd_restore(copy.get(), &s.st, s.ptr.data(), s.cols.data(), s.vals.data(),
+                            s.xy.data(), &err) == TDVCG_OK);
+  std::fill(x.begin(), x.end(), 0.0);
+  REQUIRE(net.solve(h.get(), 1e-8, 500, x.data(), nullptr, nullptr) == TDVCG_OK);
+  REQUIRE(net.solve(copy.get(), 1e-8, 500, y.data(), nullptr, nullptr) == TDVCG_OK);
+  CHECK(x == y);
+  CHECK(tdvcg_spd_setups(h.get()) == 2);
+  CHECK(tdvcg_spd_setups(copy.get()) == 2);
+  // Bad input: the codes, and a handle that still solves afterwards.
+  CHECK(tdvcg_spd_save(nullptr, &s.st, nullptr, nullptr, nullptr, nullptr, &err) == TDVCG_EINVAL);
+  CHECK(tdvcg_spd_restore(copy.get(), nullptr, nullptr, nullptr, nullptr, nullptr, &err) ==
+        TDVCG_EINVAL);
+  CHECK(tdvcg_spd_restore(copy.get(), &s.st, nullptr, nullptr, nullptr, nullptr, &err) ==
+        TDVCG_EINVAL);
+  saved_spd bad = s;
+  bad.st.nnz += 1;
+  CHECK(tdvcg_spd_restore(copy.get(), &bad.st, bad.ptr.data(), bad.cols.data(),
+                          bad.vals.data(), bad.xy.data(), &err) == TDVCG_EINVAL);
+  bad = s;
+  bad.vals[4 * 1 + 1] += 1e-9; // block (0, 1) no longer the transpose of (1, 0)
+  CHECK(tdvcg_spd_restore(copy.get(), &bad.st, bad.ptr.data(), bad.cols.data(),
+                          bad.vals.data(), bad.xy.data(), &err) == TDVCG_EINVAL);
+  CHECK(std::string(err.msg).find("not symmetric") != std::string::npos);
+  bad = s;
+  bad.xy[5] = NAN;
+  CHECK(tdvcg_spd_restore(copy.get(), &bad.st, bad.ptr.data(), bad.cols.data(),
+                          bad.vals.data(), bad.xy.data(), &err) == TDVCG_EINVAL);
+  std::fill(y.begin(), y.end(), 0.0);
+  CHECK(net.solve(copy.get(), 1e-8, 500, y.data(), nullptr, nullptr) == TDVCG_OK);
+}
+
 TEST_CASE("spd: every status", "[bridge][spd]") {
   network net(24);
   const int n = 2 * net.np;

@@ -201,6 +201,36 @@ tdvcg_status tdvcg_spd_solve(tdvcg_spd *s, int32_t np, const int32_t *row_ptr,
 /** Hierarchies built by s so far (0 for NULL). */
 int64_t tdvcg_spd_setups(const tdvcg_spd *s) TDVCG_NOEXCEPT;
 
+/** What, besides the calls to come, a handle's results depend on: its
+ *  rebuild schedule and the matrix and points of its last build (a build
+ *  is a function of them alone).  Saved and restored, another handle gives
+ *  the same bits: a stopped run resumes exactly. */
+typedef struct tdvcg_spd_state {
+  int32_t np, nnz;      /* points and blocks of the last build; np 0: none */
+  int64_t setups, solves_since_setup;
+  double fresh_rate;    /* first solve's contraction after the build; -1 none */
+  int32_t stale, unused; /* stale 1: the next call rebuilds; unused 0 */
+} tdvcg_spd_state;
+
+/** *state of s, and with row_ptr, cols, vals, xy non-NULL and np > 0 the
+ *  build's block CSR matrix and points into row_ptr[np+1], cols[nnz],
+ *  vals[4 nnz], xy[2 np] (learn the sizes with NULL arrays first).
+ *  TDVCG_EINVAL for NULL s or state.  O(nnz). */
+tdvcg_status tdvcg_spd_save(const tdvcg_spd *s, tdvcg_spd_state *state,
+                            int32_t *row_ptr, int32_t *cols, double *vals,
+                            double *xy, tdvcg_error *err) TDVCG_NOEXCEPT;
+
+/** Make s give the results the saved handle would: rebuild the hierarchy
+ *  from the saved matrix and points, take the schedule and the count of
+ *  builds.  Errors: TDVCG_EINVAL (NULL, bad sizes, a malformed or
+ *  non-symmetric matrix, non-finite points), and those of a build
+ *  (TDVCG_EDEGENERATE, TDVCG_ENOMEM); s then rebuilds at its next solve.
+ *  Cost: one build. */
+tdvcg_status tdvcg_spd_restore(tdvcg_spd *s, const tdvcg_spd_state *state,
+                               const int32_t *row_ptr, const int32_t *cols,
+                               const double *vals, const double *xy,
+                               tdvcg_error *err) TDVCG_NOEXCEPT;
+
 #ifdef __cplusplus
 }
 #endif
