@@ -4,7 +4,8 @@
  * the geometry table a scene selects.
  *
  * Exit status (DESIGN §3): 0 success; 1 the run failed (the message names
- * the step and the id); 2 bad usage or bad input (file:line and key).
+ * the step and the id); 2 bad usage or bad input (file:line and key); 3
+ * stopped by SIGINT or SIGTERM, resumable (tdv run --resume, tdv sweep).
  */
 #ifndef TDV_APP_H
 #define TDV_APP_H
@@ -14,7 +15,7 @@
 #include "tdv/tdv_geom.h"
 #include "tdv/tdv_status.h"
 
-enum { TDV_EXIT_OK = 0, TDV_EXIT_FAILED = 1, TDV_EXIT_USAGE = 2 };
+enum { TDV_EXIT_OK = 0, TDV_EXIT_FAILED = 1, TDV_EXIT_USAGE = 2, TDV_EXIT_STOPPED = 3 };
 
 /* Each subcommand gets argv after the subcommand name (argv[0] = "run"...). */
 int tdv_cmd_run(int argc, char **argv);

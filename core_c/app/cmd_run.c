@@ -1,18 +1,33 @@
 /*
- * cmd_run.c -- `tdv run SCENE [--out DIR] [--set S.K=V]...`: simulate a
- * scene and write DIR/scene.ini (resolved), DIR/series.csv (one row per
- * output step), DIR/final.mesh and, unless [output] pictures = 0,
- * DIR/first.png and DIR/final.png.  Progress goes to stderr when it is a
- * terminal.  A failed run writes its last good state to DIR/final.mesh
- * (says so only when it did, and how to make it a `tdv case`) and exits 1;
- * bad input (the scene, an unreadable initial mesh file) exits 2.
+ * cmd_run.c -- `tdv run SCENE [--out DIR] [--set S.K=V]... [--stop-after
+ * STEP]` and `tdv run --resume DIR [--stop-after STEP]`: simulate a scene
+ * and write DIR/scene.ini (resolved), DIR/series.csv (one row per output
+ * step), DIR/final.mesh, DIR/status, DIR/events.csv when [output] events =
+ * 1 and, unless [output] pictures = 0, DIR/first.png and DIR/final.png.
+ * Progress goes to stderr when it is a terminal.
+ *
+ * SIGINT and SIGTERM (a Slurm time limit) stop the run after the step in
+ * progress: series.csv ends with a whole row, final.mesh holds the state
+ * and DIR/checkpoint every piece of it; the exit status is 3, and `tdv run
+ * --resume DIR` continues to the bytes an uninterrupted run writes.  A
+ * failed run writes its last good state to DIR/final.mesh (says so only
+ * when it did, and how to make it a `tdv case`) and exits 1; bad input (the
+ * scene, an unreadable initial mesh file or checkpoint) exits 2.
+ * DIR/status says which, in one line.
  */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "app.h"
+#include "tdv/tdv_file.h"
 #include "tdv/tdv_mesh_io.h"
 #include "tdv/tdv_render.h"
 #include "tdv/tdv_scene.h"
@@ -21,10 +36,41 @@
 
 #define PATH_CAP 1200
 
+/* A row of series.csv or events.csv is a few hundred bytes; flushed after
+ * every row from an empty buffer this large, each row reaches the file in
+ * one write(2), so no kill leaves a partial row. */
+#define ROW_BUFFER (1 << 16)
+
+/* The signal that asked the run to stop (0: none); set by on_signal only. */
+static volatile sig_atomic_t stop_signal = 0;
+
+static void on_signal(int signo) { stop_signal = signo; }
+
+/* SIGINT and SIGTERM set stop_signal; a second one changes nothing (a
+ * stop takes one step and a few writes; SIGKILL still ends the run at
+ * once, and the files stay whole). */
+static void catch_stop_signals(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+}
+
 typedef struct run_files {
   char dir[1024];
-  FILE *series;
+  FILE *series, *events;
+  char series_buf[ROW_BUFFER], events_buf[ROW_BUFFER];
 } run_files;
+
+/* What a checkpoint keeps for this program besides the run's state: where
+ * the two CSV files ended, and the last row (progress and picture title). */
+typedef struct run_mark {
+  int64_t series_bytes, events_bytes;
+  tdv_sim_row row;
+} run_mark;
 
 static void path_in(const run_files *rf, const char *name, char *buf) {
   snprintf(buf, PATH_CAP, "%s/%s", rf->dir, name);
@@ -32,23 +78,34 @@ static void path_in(const run_files *rf, const char *name, char *buf) {
 
 static tdv_status write_scene(const run_files *rf, const tdv_scene *sc, tdv_err *err) {
   char path[PATH_CAP];
-  FILE *f;
+  tdv_file_atomic af;
   tdv_status s;
   path_in(rf, "scene.ini", path);
-  f = fopen(path, "w");
-  if (!f) {
-    snprintf(err->msg, sizeof err->msg, "cannot write %.200s", path);
-    return TDV_EIO;
-  }
-  fprintf(f, "; resolved scene of `tdv run %s`, tdv %s\n; units: time tau, tensions "
-             "dimensionless (mean edge 1 at t = 0), angles radians\n",
+  if ((s = tdv_file_atomic_open(&af, path, err)) != TDV_OK) return s;
+  fprintf(af.fp, "; resolved scene of `tdv run %s`, tdv %s\n; units: time tau, tensions "
+                 "dimensionless (mean edge 1 at t = 0), angles radians\n",
           sc->path, tdv_revision());
-  s = tdv_scene_write(f, sc, err);
-  if (fclose(f) != 0 && s == TDV_OK) {
-    snprintf(err->msg, sizeof err->msg, "cannot write %.200s", path);
-    s = TDV_EIO;
+  s = tdv_scene_write(af.fp, sc, err);
+  if (s != TDV_OK) {
+    tdv_file_atomic_discard(&af);
+    return s;
   }
-  return s;
+  return tdv_file_atomic_commit(&af, err);
+}
+
+/* DIR/status: "<exit status> <what happened>", or "running ...". */
+static void write_status(const run_files *rf, const char *fmt, ...) {
+  char path[PATH_CAP];
+  tdv_file_atomic af;
+  va_list ap;
+  path_in(rf, "status", path);
+  if (tdv_file_atomic_open(&af, path, NULL) != TDV_OK) return;
+  va_start(ap, fmt);
+  vfprintf(af.fp, fmt, ap);
+  va_end(ap);
+  fputc('\n', af.fp);
+  if (tdv_file_atomic_commit(&af, NULL) != TDV_OK)
+    fprintf(stderr, "tdv run: cannot write %s\n", path);
 }
 
 /* The cell tiling coloured by the q of the faces at the last measurement. */
@@ -73,10 +130,35 @@ static tdv_status write_picture(const run_files *rf, const tdv_sim *sim, const c
   return s;
 }
 
+static tdv_status flushed(FILE *f, const char *name, tdv_err *err) {
+  if (fflush(f) != 0 || ferror(f)) {
+    snprintf(err->msg, sizeof err->msg, "cannot write %s: %s", name, strerror(errno));
+    return TDV_EIO;
+  }
+  return TDV_OK;
+}
+
 static tdv_status measure_row(tdv_sim *sim, run_files *rf, tdv_sim_row *row, tdv_err *err) {
   tdv_status s = tdv_sim_measure(sim, row, err);
   if (s == TDV_OK) s = tdv_sim_row_write(rf->series, row, err);
-  return s;
+  return s == TDV_OK ? flushed(rf->series, "series.csv", err) : s;
+}
+
+/* The T1s of the last step, one flushed row each. */
+static tdv_status write_events(const tdv_sim *sim, run_files *rf, tdv_err *err) {
+  tdv_idx n, i;
+  const tdv_event *ev = tdv_sim_last_events(sim, &n);
+  char line[1024];
+  for (i = 0; i < n; i++) {
+    size_t len = tdv_events_format(&ev[i], line, sizeof line);
+    tdv_status s;
+    if (len == 0 || fwrite(line, 1, len, rf->events) != len) {
+      snprintf(err->msg, sizeof err->msg, "cannot write events.csv");
+      return TDV_EIO;
+    }
+    if ((s = flushed(rf->events, "events.csv", err)) != TDV_OK) return s;
+  }
+  return TDV_OK;
 }
 
 static void progress(long step, long steps, const tdv_sim_row *row) {
@@ -84,12 +166,60 @@ static void progress(long step, long steps, const tdv_sim_row *row) {
           steps, row->t, row->q, row->N, (long long)row->t1_total);
 }
 
+/* Open DIR/name for a fresh run (truncated, header written), or, resuming,
+ * cut back to the bytes the checkpoint recorded and positioned there. */
+static FILE *open_csv(const run_files *rf, const char *name, const char *header, char *buf,
+                      int64_t resume_at, tdv_err *err) {
+  char path[PATH_CAP];
+  FILE *f;
+  path_in(rf, name, path);
+  f = fopen(path, resume_at >= 0 ? "r+" : "w");
+  if (f && resume_at >= 0 &&
+      (ftruncate(fileno(f), (off_t)resume_at) != 0 || fseek(f, 0, SEEK_END) != 0)) {
+    fclose(f);
+    f = NULL;
+  }
+  if (!f) {
+    snprintf(err->msg, sizeof err->msg, "cannot write %.200s: %s", path, strerror(errno));
+    return NULL;
+  }
+  setvbuf(f, buf, _IOFBF, ROW_BUFFER);
+  if (resume_at < 0) fprintf(f, "%s\n", header);
+  return f;
+}
+
+static int64_t bytes_of(FILE *f) { return f ? (int64_t)ftell(f) : 0; }
+
+/* A stopped run: the state in final.mesh and the checkpoint. */
+static tdv_status write_stop(tdv_sim *sim, run_files *rf, const tdv_sim_row *row,
+                             tdv_err *err) {
+  char path[PATH_CAP];
+  run_mark mark;
+  tdv_checkpoint_item extra[1];
+  tdv_status s = tdv_sim_update_cells(sim, err);
+  path_in(rf, "final.mesh", path);
+  if (s == TDV_OK)
+    s = tdv_mesh_io_write_path(path, tdv_sim_mesh(sim), tdv_sim_fields(sim),
+                               tdv_sim_cell_vertices(sim), tdv_sim_ring(sim), tdv_revision(),
+                               err);
+  memset(&mark, 0, sizeof mark);
+  mark.series_bytes = bytes_of(rf->series);
+  mark.events_bytes = bytes_of(rf->events);
+  mark.row = *row;
+  extra[0] = (tdv_checkpoint_item){"run.mark", &mark, sizeof mark};
+  path_in(rf, "checkpoint", path);
+  if (s == TDV_OK) s = tdv_sim_checkpoint(sim, path, extra, 1, err);
+  return s;
+}
+
 /* How a run ended, for the report: whether it failed reading its input
-   (the initial mesh file), the step that failed, and whether final.mesh
-   holds the last good state (and, when not, why). */
+   (the initial mesh file or the checkpoint), whether it was stopped by a
+   signal, the step that failed, and whether final.mesh holds the last good
+   state (and, when not, why). */
 typedef struct run_outcome {
   int reading_input;
-  int have_state;   /* the initial state was built */
+  int have_state;   /* the initial (or resumed) state was built */
+  int stopped;      /* SIGINT or SIGTERM: the state is in the checkpoint */
   long failed_step; /* 0: no step failed */
   long good_steps;  /* steps of the state in final.mesh */
   int state_written;
@@ -119,58 +249,95 @@ static tdv_status write_final(const tdv_scene *sc, run_files *rf, tdv_sim *sim, 
   return w;
 }
 
-/* The run proper; returns the status of the first failure. */
-static tdv_status run(const tdv_scene *sc, run_files *rf, run_outcome *out, tdv_err *err) {
+/* The state to start from: the scene's initial condition, or, resuming,
+   DIR/checkpoint (with this program's block: the CSV lengths, the row). */
+static tdv_sim *start(const tdv_scene *sc, const tdv_geom *geo, run_files *rf, int resume,
+                      run_mark *mark, tdv_err *err) {
+  char path[PATH_CAP];
+  tdv_checkpoint_item extra[1] = {{"run.mark", mark, sizeof *mark}};
+  memset(mark, 0, sizeof *mark);
+  mark->series_bytes = mark->events_bytes = -1;
+  if (!resume) return tdv_sim_alloc(sc, geo, err);
+  path_in(rf, "checkpoint", path);
+  return tdv_sim_resume(sc, geo, path, extra, 1, err);
+}
+
+/* The run proper, fresh (resume = 0) or from DIR/checkpoint; returns the
+   status of the first failure. */
+static tdv_status run(const tdv_scene *sc, run_files *rf, int resume, long stop_after,
+                      run_outcome *out, tdv_err *err) {
   tdv_geom geo;
   tdv_sim *sim;
   tdv_sim_row row;
-  tdv_status s, w;
+  run_mark mark;
+  tdv_status s = TDV_OK, w;
   tdv_err werr = {0};
   char path[PATH_CAP], title[128];
   long k, steps = tdv_scene_steps(sc);
   int tty = isatty(STDERR_FILENO), measured = 0;
 
   tdv_geom_cgal(&geo, (tdv_predicates)sc->predicates, (tdv_constructions)sc->constructions);
-  sim = tdv_sim_alloc(sc, &geo, err);
+  sim = start(sc, &geo, rf, resume, &mark, err);
   if (!sim) {
-    out->reading_input = sc->initial_kind == TDV_INITIAL_FILE;
+    out->reading_input = resume || sc->initial_kind == TDV_INITIAL_FILE;
     return err->code != TDV_OK ? err->code : TDV_EINTERNAL;
   }
   out->have_state = 1;
-  path_in(rf, "series.csv", path);
-  rf->series = fopen(path, "w");
-  if (!rf->series) {
-    snprintf(err->msg, sizeof err->msg, "cannot write %.200s", path);
-    tdv_sim_free(sim);
-    return TDV_EIO;
+  row = mark.row;
+  out->good_steps = (long)tdv_sim_step_count(sim);
+  measured = resume;
+  rf->series = open_csv(rf, "series.csv", tdv_sim_row_header(), rf->series_buf,
+                        mark.series_bytes, err);
+  if (rf->series && sc->events)
+    rf->events = open_csv(rf, "events.csv", tdv_events_header(), rf->events_buf,
+                          mark.events_bytes, err);
+  if (!rf->series || (sc->events && !rf->events)) s = TDV_EIO;
+  if (s == TDV_OK && !resume) {
+    s = measure_row(sim, rf, &row, err);
+    measured = s == TDV_OK;
+    if (s == TDV_OK && sc->events) s = flushed(rf->events, "events.csv", err);
+    if (s == TDV_OK && sc->pictures) {
+      snprintf(title, sizeof title, "t = 0 tau, mean q = %.3f, N = %.3f", row.q, row.N);
+      s = write_picture(rf, sim, "first.png", title, err);
+    }
   }
-  fprintf(rf->series, "%s\n", tdv_sim_row_header());
-  s = measure_row(sim, rf, &row, err);
-  measured = s == TDV_OK;
-  if (s == TDV_OK && sc->pictures) {
-    snprintf(title, sizeof title, "t = 0 tau, mean q = %.3f, N = %.3f", row.q, row.N);
-    s = write_picture(rf, sim, "first.png", title, err);
-  }
-  for (k = 1; s == TDV_OK && k <= steps; k++) {
+  for (k = out->good_steps + 1; s == TDV_OK && k <= steps; k++) {
+    if (stop_signal) {
+      out->stopped = 1;
+      break;
+    }
     s = tdv_sim_step(sim, err);
     if (s != TDV_OK) {
       out->failed_step = k;
       break;
     }
     out->good_steps = k;
+    if (sc->events) s = write_events(sim, rf, err);
     measured = k % sc->output_every == 0 || k == steps;
-    if (measured) s = measure_row(sim, rf, &row, err);
+    if (s == TDV_OK && measured) s = measure_row(sim, rf, &row, err);
     if (tty && (k % 10 == 0 || k == steps)) progress(k, steps, &row);
+    /* The hook of --stop-after: the signal path itself, at an exact step. */
+    if (k == stop_after) raise(SIGTERM);
   }
   if (tty) fputc('\n', stderr);
-  w = write_final(sc, rf, sim, s == TDV_OK && measured, &row, out, &werr);
-  if (s == TDV_OK && w != TDV_OK) {
-    *err = werr;
-    s = w;
-  } else if (!out->state_written) {
-    out->write_err = werr;
+  if (out->stopped && s == TDV_OK) {
+    s = write_stop(sim, rf, &row, err);
+  } else if (rf->series) {
+    w = write_final(sc, rf, sim, s == TDV_OK && measured, &row, out, &werr);
+    if (s == TDV_OK && w != TDV_OK) {
+      *err = werr;
+      s = w;
+    } else if (!out->state_written) {
+      out->write_err = werr;
+    }
+    path_in(rf, "checkpoint", path); /* a finished or failed run has nothing to resume */
+    remove(path);
   }
-  if (fclose(rf->series) != 0 && s == TDV_OK) {
+  if (rf->events && fclose(rf->events) != 0 && s == TDV_OK) {
+    snprintf(err->msg, sizeof err->msg, "cannot write %.200s/events.csv", rf->dir);
+    s = TDV_EIO;
+  }
+  if (rf->series && fclose(rf->series) != 0 && s == TDV_OK) {
     snprintf(err->msg, sizeof err->msg, "cannot write %.200s/series.csv", rf->dir);
     s = TDV_EIO;
   }
@@ -195,15 +362,65 @@ static void report_state(const run_files *rf, const run_outcome *out) {
           out->good_steps, rf->dir, rf->dir);
 }
 
+/* The options of run besides those of tdv_app_parse_args: --resume DIR
+ * (which replaces SCENE and --out) and --stop-after STEP.  The others are
+ * copied to rest[*nrest] (rest[0] = argv[0]).  0 or the exit code 2. */
+static int parse_run_options(int argc, char **argv, const char **resume, long *stop_after,
+                             char **rest, int *nrest) {
+  int i;
+  *resume = NULL;
+  *stop_after = -1;
+  *nrest = 0;
+  rest[(*nrest)++] = argv[0];
+  for (i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "--resume") || !strcmp(argv[i], "--stop-after")) {
+      char *end;
+      if (i + 1 >= argc) return tdv_app_usage("run", "--resume and --stop-after need a value");
+      if (argv[i][2] == 'r') {
+        *resume = argv[++i];
+        continue;
+      }
+      errno = 0;
+      *stop_after = strtol(argv[++i], &end, 10);
+      if (*end || end == argv[i] || errno || *stop_after < 0)
+        return tdv_app_usage("run", "--stop-after needs a step number >= 0");
+    } else {
+      rest[(*nrest)++] = argv[i];
+    }
+  }
+  if (*resume && *nrest > 1)
+    return tdv_app_usage("run", "--resume DIR takes no SCENE, --out or --set");
+  return 0;
+}
+
 int tdv_cmd_run(int argc, char **argv) {
   tdv_app_args a;
   tdv_scene sc = tdv_scene_default();
   tdv_err err = {0};
-  run_files rf;
+  static run_files rf; /* the row buffers are large */
   run_outcome out;
+  const char *resume;
+  char **rest = calloc((size_t)argc + 1, sizeof *rest), scene_path[PATH_CAP];
+  long stop_after;
   tdv_status s;
-  int i, rc = tdv_app_parse_args(argc, argv, 0, &a);
+  int i, nrest = 0, rc;
+  if (!rest) return TDV_EXIT_FAILED;
+  rc = parse_run_options(argc, argv, &resume, &stop_after, rest, &nrest);
+  memset(&a, 0, sizeof a);
+  if (!rc && !resume) rc = tdv_app_parse_args(nrest, rest, 0, &a);
+  free(rest);
   if (rc) return rc;
+  memset(&rf, 0, sizeof rf);
+  memset(&out, 0, sizeof out);
+  if (resume) {
+    snprintf(rf.dir, sizeof rf.dir, "%s", resume);
+    snprintf(scene_path, sizeof scene_path, "%s/scene.ini", resume);
+    a.scene = scene_path;
+  } else if (a.out) {
+    snprintf(rf.dir, sizeof rf.dir, "%s", a.out);
+  } else {
+    tdv_app_default_out(a.scene, rf.dir, sizeof rf.dir);
+  }
   s = tdv_scene_load(a.scene, &sc, &err);
   for (i = 0; s == TDV_OK && i < a.nsets; i++) s = tdv_scene_set(&sc, a.sets[i], &err);
   if (s == TDV_OK) s = tdv_scene_finish(&sc, &err);
@@ -211,28 +428,44 @@ int tdv_cmd_run(int argc, char **argv) {
     tdv_app_report("run", s, &err);
     return tdv_app_exit_code(s, 1);
   }
-  memset(&rf, 0, sizeof rf);
-  memset(&out, 0, sizeof out);
-  if (a.out)
-    snprintf(rf.dir, sizeof rf.dir, "%s", a.out);
-  else
-    tdv_app_default_out(a.scene, rf.dir, sizeof rf.dir);
-  s = tdv_app_mkdir(rf.dir, &err);
-  if (s == TDV_OK) s = write_scene(&rf, &sc, &err);
+  if (resume) {
+    char path[PATH_CAP];
+    path_in(&rf, "checkpoint", path);
+    if (access(path, R_OK) != 0) {
+      fprintf(stderr, "tdv run: %s: no checkpoint to resume from (DIR/status says how the run "
+                      "ended)\n", path);
+      return TDV_EXIT_USAGE;
+    }
+  }
+  s = resume ? TDV_OK : tdv_app_mkdir(rf.dir, &err);
+  if (s == TDV_OK && !resume) s = write_scene(&rf, &sc, &err);
   if (s != TDV_OK) {
     tdv_app_report("run", s, &err);
     return TDV_EXIT_FAILED;
   }
-  s = run(&sc, &rf, &out, &err);
+  catch_stop_signals();
+  write_status(&rf, "running");
+  s = run(&sc, &rf, resume != NULL, stop_after, &out, &err);
   if (s != TDV_OK) {
+    /* An unreadable initial mesh file or checkpoint is bad input; every
+       failure once the run has its state is a failed run. */
+    rc = out.reading_input ? tdv_app_exit_code(s, 1) : TDV_EXIT_FAILED;
     tdv_app_report("run", s, &err);
-    /* An unreadable initial mesh file is bad input; every failure once the
-       run has its initial state is a failed run. */
-    if (out.reading_input) return tdv_app_exit_code(s, 1);
-    if (out.have_state) report_state(&rf, &out);
-    return TDV_EXIT_FAILED;
+    if (!out.reading_input && out.have_state) report_state(&rf, &out);
+    write_status(&rf, "%d %s", rc, err.msg[0] ? err.msg : tdv_strerror(s));
+    return rc;
   }
-  fprintf(stderr, "tdv run: wrote %s/{scene.ini,series.csv,final.mesh%s}\n", rf.dir,
-          sc.pictures ? ",first.png,final.png" : "");
+  if (out.stopped) {
+    char what[256];
+    snprintf(what, sizeof what, "stopped by signal %d after step %ld of %ld; resume with "
+             "`tdv run --resume %.100s`", (int)stop_signal, out.good_steps,
+             tdv_scene_steps(&sc), rf.dir);
+    write_status(&rf, "%d %s", TDV_EXIT_STOPPED, what);
+    fprintf(stderr, "tdv run: %s\n", what);
+    return TDV_EXIT_STOPPED;
+  }
+  write_status(&rf, "%d finished after %ld steps", TDV_EXIT_OK, out.good_steps);
+  fprintf(stderr, "tdv run: wrote %s/{scene.ini,series.csv,final.mesh%s%s}\n", rf.dir,
+          sc.events ? ",events.csv" : "", sc.pictures ? ",first.png,final.png" : "");
   return TDV_EXIT_OK;
 }

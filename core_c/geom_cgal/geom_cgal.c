@@ -86,6 +86,43 @@ static tdv_status spd_solve(tdv_spd *s, int32_t np, const int32_t *row_ptr,
                      &be, err);
 }
 
+static tdv_status spd_save(const tdv_spd *s, tdv_spd_state *state, int32_t *row_ptr,
+                           int32_t *cols, double *vals, double *xy, tdv_err *err) {
+  tdvcg_error be = {TDVCG_OK, ""};
+  tdvcg_spd_state bs;
+  tdv_status st = from_bridge(tdvcg_spd_save((const tdvcg_spd *)(const void *)s, state ? &bs : NULL,
+                                             row_ptr, cols, vals, xy, &be),
+                              &be, err);
+  if (st == TDV_OK) {
+    state->np = bs.np;
+    state->nnz = bs.nnz;
+    state->setups = bs.setups;
+    state->solves_since_setup = bs.solves_since_setup;
+    state->fresh_rate = bs.fresh_rate;
+    state->stale = bs.stale;
+    state->unused = 0;
+  }
+  return st;
+}
+
+static tdv_status spd_restore(tdv_spd *s, const tdv_spd_state *state, const int32_t *row_ptr,
+                              const int32_t *cols, const double *vals, const double *xy,
+                              tdv_err *err) {
+  tdvcg_error be = {TDVCG_OK, ""};
+  tdvcg_spd_state bs = {0, 0, 0, 0, -1, 1, 0};
+  if (state) {
+    bs.np = state->np;
+    bs.nnz = state->nnz;
+    bs.setups = state->setups;
+    bs.solves_since_setup = state->solves_since_setup;
+    bs.fresh_rate = state->fresh_rate;
+    bs.stale = state->stale;
+  }
+  return from_bridge(tdvcg_spd_restore((tdvcg_spd *)(void *)s, state ? &bs : NULL, row_ptr,
+                                       cols, vals, xy, &be),
+                     &be, err);
+}
+
 /* A mode value outside its enum selects the default (exact predicates,
  * double constructions), which g->predicates / g->constructions then name. */
 void tdv_geom_cgal(tdv_geom *g, tdv_predicates p, tdv_constructions c) {
@@ -103,4 +140,6 @@ void tdv_geom_cgal(tdv_geom *g, tdv_predicates p, tdv_constructions c) {
   g->spd_alloc = spd_alloc;
   g->spd_free = spd_free;
   g->spd_solve = spd_solve;
+  g->spd_save = spd_save;
+  g->spd_restore = spd_restore;
 }

@@ -6,6 +6,7 @@
 #define TDVT_PROGRAM_H
 
 #include <string>
+#include <vector>
 
 namespace tdvt {
 
@@ -26,6 +27,17 @@ run_result run_binary(const std::string &binary, const std::string &args,
 
 /** The same with the tdv program built with the tests (TDV_BINARY). */
 run_result run_tdv(const std::string &args, const std::string &dir);
+
+/** Start the tdv program (TDV_BINARY) with argv args, not waiting for it:
+ *  stdout and stderr go to dir/stdout.txt and dir/stderr.txt.  Returns its
+ *  process id (-1 when it cannot be started). */
+int start_tdv(const std::vector<std::string> &args, const std::string &dir);
+
+/** Wait for process pid: its exit status, or -1 when a signal killed it. */
+int wait_exit(int pid);
+
+/** Lines of the file at path that end with a newline (0 when unreadable). */
+long count_lines(const std::string &path);
 
 } // namespace tdvt
 

@@ -99,6 +99,26 @@ tdv_flatten_ws *tdv_flatten_ws_alloc(tdv_idx nv, tdv_idx ne, tdv_idx nf,
  *  which must still be valid); NULL is a no-op. */
 void tdv_flatten_ws_free(tdv_flatten_ws *ws);
 
+/** Save the state of ws's solver handle (its schedule and the matrix and
+ *  points of its last build; tdv_geom spd_save) into one block of memory
+ *  that ws owns, *state, of *bytes bytes (fixed for ws's sizes; valid
+ *  until the next save or restore, or tdv_flatten_ws_free).  A workspace
+ *  that never solved by multigrid saves "no handle".  Errors: TDV_EINVAL
+ *  (NULL, a table without spd_save), TDV_ENOMEM (the block, allocated at
+ *  the first call), TDV_EINTERNAL (a handle of other sizes), and those of
+ *  spd_save.  O(nv + ne). */
+tdv_status tdv_flatten_ws_save(tdv_flatten_ws *ws, const tdv_geom *geo, void **state,
+                               size_t *bytes, tdv_err *err);
+
+/** Make ws's solver give the results of the saved one from the contents
+ *  of the block of tdv_flatten_ws_save (which the caller may overwrite
+ *  with the block of another workspace of the same sizes, e.g. from a
+ *  checkpoint): allocates the handle through geo and rebuilds the saved
+ *  hierarchy (tdv_geom spd_restore), so a resumed run flattens to the same
+ *  bits.  Errors: TDV_EINVAL (no block, sizes not ws's, a table without
+ *  spd_restore), TDV_ENOMEM and those of spd_restore.  Cost: one build. */
+tdv_status tdv_flatten_ws_restore(tdv_flatten_ws *ws, const tdv_geom *geo, tdv_err *err);
+
 /** The target of a boundary edge, which has one face. */
 typedef enum tdv_boundary_target {
   /* the mean of its two half-edges, as for every edge (the reference's):

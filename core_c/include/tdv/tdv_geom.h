@@ -30,6 +30,15 @@ typedef enum tdv_constructions {
  *  table's spd_alloc / spd_free. */
 typedef struct tdv_spd tdv_spd;
 
+/** The schedule of a cached solver and the sizes of its last build (the
+ *  bridge's tdvcg_spd_state, field for field; see tdvcg.h). */
+typedef struct tdv_spd_state {
+  int32_t np, nnz;      /* points and blocks of the last build; np 0: none */
+  int64_t setups, solves_since_setup;
+  double fresh_rate;
+  int32_t stale, unused;
+} tdv_spd_state;
+
 typedef struct tdv_geom {
   tdv_predicates predicates;
   tdv_constructions constructions;
@@ -81,6 +90,17 @@ typedef struct tdv_geom {
                           const double *xy, const double *b, double *x,
                           double rtol, int32_t max_iter, int32_t *iterations,
                           tdv_err *err);
+
+  /** Save a handle (its state, and with non-NULL arrays the matrix
+   *  row_ptr[np+1], cols[nnz], vals[4 nnz] and points xy[2 np] of its last
+   *  build), and make another one give the same results from there
+   *  (rebuilding that hierarchy).  TDV_EINVAL for bad input; restore also
+   *  the errors of a build.  tdvcg.h: tdvcg_spd_save, tdvcg_spd_restore. */
+  tdv_status (*spd_save)(const tdv_spd *s, tdv_spd_state *state, int32_t *row_ptr,
+                         int32_t *cols, double *vals, double *xy, tdv_err *err);
+  tdv_status (*spd_restore)(tdv_spd *s, const tdv_spd_state *state,
+                            const int32_t *row_ptr, const int32_t *cols,
+                            const double *vals, const double *xy, tdv_err *err);
 } tdv_geom;
 
 /** Fill *g with the bridge's functions for the given modes.  Defined in

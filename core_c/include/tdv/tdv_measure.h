@@ -42,6 +42,16 @@ typedef struct tdv_measure {
 
 typedef struct tdv_measure_ws tdv_measure_ws;
 
+/** What a measurement keeps from an earlier frame: the reference frame of
+ *  elongation and aspect_ratio.  Plain data, so that a checkpoint saves it
+ *  and a resumed run measures as the uninterrupted one; a new value kept
+ *  across frames belongs here. */
+typedef struct tdv_measure_reference {
+  int has_reference;  /* 0 until the first tdv_measure_take */
+  double dx0, dy0;    /* the reference frame's percentile spreads */
+  double m0_isqrt[3]; /* M0^{-1/2} as (xx, xy, yy) */
+} tdv_measure_reference;
+
 /** Workspace for meshes of nv vertices, ne edges, nf faces (sizes never
  *  change: flips keep them).  NULL on failure: TDV_EINVAL (a count < 1),
  *  TDV_ENOMEM. */
@@ -92,5 +102,8 @@ tdv_status tdv_measure_patch(const tdv_mesh *m, const unsigned char *ring /* [nf
 /** The LTC of every face from the last tdv_measure_take (length nf), e.g.
  *  for colouring pictures. */
 const tdv_ltc *tdv_measure_ltc(const tdv_measure_ws *ws);
+
+/** The reference of ws, to read or to overwrite (restoring a run). */
+tdv_measure_reference *tdv_measure_reference_of(tdv_measure_ws *ws);
 
 #endif /* TDV_MEASURE_H */

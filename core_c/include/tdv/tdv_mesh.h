@@ -65,6 +65,12 @@ static inline int tdv_mesh_vertex_boundary(const tdv_mesh *m, tdv_idx v) {
 tdv_mesh *tdv_mesh_alloc(tdv_idx nv, const double *xy /* [2nv] */, tdv_idx nf,
                          const tdv_idx *tri /* [3nf] */, tdv_err *err);
 
+/** A mesh of nv vertices, ne edges and nf faces with every array zero, for
+ *  a caller that then writes every array (a resumed run restoring its
+ *  checkpoint) and must check the result with tdv_mesh_check.  NULL on
+ *  failure: TDV_EINVAL for nv < 3, ne < 3 or nf < 1, TDV_ENOMEM. */
+tdv_mesh *tdv_mesh_alloc_empty(tdv_idx nv, tdv_idx ne, tdv_idx nf, tdv_err *err);
+
 /** Deep copy; NULL on failure: TDV_EINVAL (NULL m), TDV_ENOMEM. */
 tdv_mesh *tdv_mesh_clone(const tdv_mesh *m, tdv_err *err);
 

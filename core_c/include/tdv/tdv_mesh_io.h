@@ -76,9 +76,10 @@ tdv_status tdv_mesh_io_write(FILE *fp, const tdv_mesh *m, const tdv_fields *f,
                              const unsigned char *ring /* [nf] or NULL */,
                              const char *revision, tdv_err *err);
 
-/** tdv_mesh_io_write to a new file at path (replaced if it exists), with
- *  its codes; TDV_EINVAL for a NULL path, TDV_EIO when the file cannot be
- *  opened or closed; on failure the file may be partly written. */
+/** tdv_mesh_io_write to the file at path, replaced atomically
+ *  (tdv_file.h): a kill or a failure leaves the old file whole.  Its codes;
+ *  TDV_EINVAL for a NULL path, TDV_EIO when the file cannot be written; on
+ *  failure path keeps its old contents. */
 tdv_status tdv_mesh_io_write_path(const char *path, const tdv_mesh *m,
                                   const tdv_fields *f,
                                   const double *cc /* [2nf] */,

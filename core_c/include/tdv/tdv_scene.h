@@ -86,6 +86,7 @@ typedef struct tdv_scene {
   double source_angle;    /* axis of N_S, radians */
   /* [output] */
   int pictures;        /* write first.png / final.png (1) or not (0) */
+  int events;          /* write events.csv, one row per T1 (1) or not (0) */
 
   const char *path;    /* the file it was loaded from (labels messages) */
 } tdv_scene;

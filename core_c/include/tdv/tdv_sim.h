@@ -22,6 +22,8 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "tdv_checkpoint.h"
+#include "tdv_events.h"
 #include "tdv_fields.h"
 #include "tdv_ltc.h"
 #include "tdv_mesh.h"
@@ -113,9 +115,47 @@ void tdv_sim_set_hook(tdv_sim *s, tdv_sim_hook fn, void *ctx);
  *  count.  Valid until the next step. */
 const tdv_idx *tdv_sim_last_flips(const tdv_sim *s, tdv_idx *n);
 
-/** Current state, read-only. */
+/** The T1 events of the last step ([output] events = 1; tdv_events.h), in
+ *  flip order: *n gets the count (0 without the log or after a failed
+ *  step).  Valid until the next step. */
+const tdv_event *tdv_sim_last_events(const tdv_sim *s, tdv_idx *n);
+
+/** Build the cell vertices of the current state (tdv_sim_cell_vertices)
+ *  without measuring it: the per-row counters are left alone, as a stopped
+ *  run needs before it writes final.mesh.  Errors of tdv_voronoi_vertices. */
+tdv_status tdv_sim_update_cells(tdv_sim *s, tdv_err *err);
+
+/** Write every piece of state the run continues from (step and time,
+ *  mesh with its ids, tensions, boundary ring, refractory clocks, per-row
+ *  counters, random-number state, measurement reference, last flattening
+ *  report, the flattening solver's hierarchy; sim.c lists them) to the
+ *  checkpoint file at path (tdv_checkpoint.h, replaced atomically), after
+ *  the resolved scene, followed by the caller's blocks extra[nextra] (may
+ *  be 0).  Errors: TDV_EIO, TDV_ENOMEM, TDV_EINVAL, those of saving the
+ *  solver.  The run is unchanged and may go on. */
+tdv_status tdv_sim_checkpoint(tdv_sim *s, const char *path, const tdv_checkpoint_item *extra,
+                              size_t nextra, tdv_err *err);
+
+/** A run continued from the checkpoint at path: the state of tdv_sim_checkpoint
+ *  restored bit for bit (the solver's hierarchy rebuilt from its saved
+ *  matrix), so that stepping on gives the bits the uninterrupted run gives;
+ *  extra[nextra] are filled with the caller's blocks (same names and sizes
+ *  as written).  sc must resolve to the scene the checkpoint was written
+ *  with, and this build must be the one that wrote it.  The initial
+ *  condition is not rebuilt.  NULL on failure: TDV_EIO (cannot read),
+ *  TDV_EPARSE ("sim: ..." / "checkpoint ...": not a checkpoint, truncated
+ *  or corrupted, written by another build, for another scene (naming the
+ *  first differing line of the resolved scene), or with other blocks),
+ *  TDV_ETOPO or TDV_EDEGEN (a restored mesh that fails tdv_mesh_check),
+ *  TDV_ENOMEM, and the errors of restoring the solver. */
+tdv_sim *tdv_sim_resume(const tdv_scene *sc, const tdv_geom *geo, const char *path,
+                        const tdv_checkpoint_item *extra, size_t nextra, tdv_err *err);
+
+/** Current state, read-only; the steps made since t = 0 (a resumed run
+ *  continues from its checkpoint's). */
 const tdv_mesh *tdv_sim_mesh(const tdv_sim *s);
 const tdv_fields *tdv_sim_fields(const tdv_sim *s);
+int64_t tdv_sim_step_count(const tdv_sim *s);
 
 /** The homeostatic boundary ring ([nf], 1 = in the ring) that the next
  *  step uses: fixed at t = 0 ([passive] ring = static) or the faces

@@ -62,15 +62,25 @@ tdv_status tdv_t1_handover(const tdv_mesh *m, const tdv_fields *f, tdv_idx e,
 tdv_status tdv_t1_apply(tdv_mesh *m, tdv_fields *f, tdv_idx e,
                         const tdv_geom *geo, tdv_err *err);
 
+/** Called by tdv_t1_stage around each flip it makes: with before = 1 on
+ *  the state before the flip of edge e, and, when the mesh accepted it,
+ *  with before = 0 on the state after the flip and the handover (a refused
+ *  flip has no second call).  A status other than TDV_OK ends the stage
+ *  with it.  Lets a run log its T1s (tdv_events.h). */
+typedef tdv_status (*tdv_t1_observer)(void *ctx, const tdv_mesh *m, const tdv_fields *f,
+                                      tdv_idx e, int before, tdv_err *err);
+
 /** Options of the T1 stage. */
 typedef struct tdv_t1_opts {
   double threshold;  /* 0: exact in-circle criterion; > 0: l <= threshold */
   int refractory;    /* steps after a flip before the same edge may flip again */
   tdv_idx max_flips; /* cap on flips in one stage; reaching it is TDV_ENOCONV */
+  tdv_t1_observer observe; /* NULL: none */
+  void *observe_ctx;
 } tdv_t1_opts;
 
 /** Defaults: threshold 0, refractory 0, max_flips 10 * ne at run time when
- *  left 0. */
+ *  left 0, no observer. */
 tdv_t1_opts tdv_t1_opts_default(void);
 
 /** What one stage did. */

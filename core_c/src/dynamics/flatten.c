@@ -94,6 +94,10 @@ struct tdv_flatten_ws {
   tdv_spd *spd;
   tdv_spd *(*spd_alloc)(tdv_err *err);
   void (*spd_free)(tdv_spd *s);
+  /* The handle's saved state (tdv_flatten_ws_save), allocated at the first
+   * save: tdv_spd_state, vals[4 nb], xy[2 nv], row_ptr[nv + 1], cols[nb],
+   * nb = nv + 2 ne (the blocks of every Hessian of the mesh). */
+  unsigned char *saved;
 };
 
 tdv_flatten_opts tdv_flatten_opts_default(void) {
@@ -141,7 +145,7 @@ void tdv_flatten_ws_free(tdv_flatten_ws *ws) {
     void *buf[] = {ws->r,   ws->rt,  ws->g,     ws->gt,    ws->rhs,   ws->dx,
                    ws->x,   ws->y,   ws->tx,    ws->ty,    ws->xy,    ws->blk,
                    ws->nbr, ws->tag, ws->slot,  ws->dslot, ws->vals,  ws->trows,
-                   ws->tcols, ws->tvals, ws->tb};
+                   ws->tcols, ws->tvals, ws->tb, ws->saved};
     for (size_t i = 0; i < sizeof buf / sizeof buf[0]; i++) free(buf[i]);
   }
   free(ws);
@@ -759,6 +763,80 @@ tdv_status tdv_flatten_solve(tdv_mesh *m, const double *lbar,
   memcpy(m->x, ws->x, (size_t)m->nv * sizeof *m->x);
   memcpy(m->y, ws->y, (size_t)m->nv * sizeof *m->y);
   return TDV_OK;
+}
+
+/* ---- the solver's state for a checkpoint -------------------------------- */
+
+/* The layout of ws->saved (see the struct); returns its size in bytes. */
+static size_t saved_layout(const tdv_flatten_ws *ws, double **vals, double **xy,
+                           int32_t **ptr, int32_t **cols) {
+  const size_t nb = (size_t)ws->nv + 2 * (size_t)ws->ne, nv = (size_t)ws->nv;
+  if (ws->saved) {
+    *vals = (double *)(void *)(ws->saved + sizeof(tdv_spd_state));
+    *xy = *vals + 4 * nb;
+    *ptr = (int32_t *)(void *)(*xy + 2 * nv);
+    *cols = *ptr + nv + 1;
+  }
+  return sizeof(tdv_spd_state) + (4 * nb + 2 * nv) * sizeof(double) +
+         (nv + 1 + nb) * sizeof(int32_t);
+}
+
+/* A handle built on the flattening's Hessian has the workspace's sizes. */
+static int state_fits(const tdv_flatten_ws *ws, const tdv_spd_state *st) {
+  return st->np == 0 ||
+         (st->np == ws->nv && (size_t)st->nnz == (size_t)ws->nv + 2 * (size_t)ws->ne);
+}
+
+tdv_status tdv_flatten_ws_save(tdv_flatten_ws *ws, const tdv_geom *geo, void **state,
+                               size_t *bytes, tdv_err *err) {
+  tdv_spd_state st = {0, 0, 0, 0, -1.0, 1, 0};
+  double *vals = NULL, *xy = NULL;
+  int32_t *ptr = NULL, *cols = NULL;
+  size_t n;
+  tdv_status s = TDV_OK;
+  if (!ws || !state || !bytes) return TDV_FAIL(err, TDV_EINVAL, "flatten: NULL argument");
+  n = saved_layout(ws, &vals, &xy, &ptr, &cols);
+  if (!ws->saved) {
+    if (!(ws->saved = tdvi_calloc(n, 1, "flatten solver state", err))) return TDV_ENOMEM;
+    (void)saved_layout(ws, &vals, &xy, &ptr, &cols);
+  }
+  if (ws->spd) {
+    if (!geo || !geo->spd_save)
+      return TDV_FAIL(err, TDV_EINVAL, "flatten: geometry table cannot save the solver");
+    s = geo->spd_save(ws->spd, &st, NULL, NULL, NULL, NULL, err);
+    if (s == TDV_OK && !state_fits(ws, &st))
+      s = TDV_FAIL(err, TDV_EINTERNAL, "flatten: solver built for %d points and %d blocks",
+                   (int)st.np, (int)st.nnz);
+    if (s == TDV_OK && st.np != 0) s = geo->spd_save(ws->spd, &st, ptr, cols, vals, xy, err);
+    if (s != TDV_OK) return s;
+  }
+  memcpy(ws->saved, &st, sizeof st);
+  *state = ws->saved;
+  *bytes = n;
+  return TDV_OK;
+}
+
+tdv_status tdv_flatten_ws_restore(tdv_flatten_ws *ws, const tdv_geom *geo, tdv_err *err) {
+  tdv_spd_state st;
+  double *vals, *xy;
+  int32_t *ptr, *cols;
+  tdv_status s;
+  if (!ws || !ws->saved)
+    return TDV_FAIL(err, TDV_EINVAL, "flatten: no saved solver state to restore");
+  (void)saved_layout(ws, &vals, &xy, &ptr, &cols);
+  memcpy(&st, ws->saved, sizeof st);
+  if (st.np == 0 && st.setups == 0) return TDV_OK; /* never solved: nothing to rebuild */
+  if (!state_fits(ws, &st))
+    return TDV_FAIL(err, TDV_EINVAL, "flatten: saved solver of %d points and %d blocks, "
+                    "workspace of %d and %d", (int)st.np, (int)st.nnz, (int)ws->nv,
+                    (int)(ws->nv + 2 * ws->ne));
+  if (!geo || !geo->spd_restore)
+    return TDV_FAIL(err, TDV_EINVAL, "flatten: geometry table cannot restore the solver");
+  {
+    tdv_flatten_opts o = tdv_flatten_opts_default(); /* the multigrid's handle */
+    if ((s = prepare_solver(geo, &o, ws, err)) != TDV_OK) return s;
+  }
+  return geo->spd_restore(ws->spd, &st, ptr, cols, vals, xy, err);
 }
 
 /* ---- relaxation of intrinsic tensions ----------------------------------- */

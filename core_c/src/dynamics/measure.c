@@ -25,9 +25,7 @@ struct tdv_measure_ws {
   double *mx, *my;   /* [nv] vertex-mean centroids */
   unsigned char *is_cell; /* [nv] */
   double *buf;       /* [nv] sorted coordinates */
-  int has_reference;
-  double dx0, dy0;   /* reference spreads */
-  double m0_isqrt[3]; /* M0^{-1/2} as (xx, xy, yy) */
+  tdv_measure_reference ref;
 };
 
 tdv_measure_ws *tdv_measure_ws_alloc(tdv_idx nv, tdv_idx ne, tdv_idx nf, tdv_err *err) {
@@ -64,6 +62,8 @@ void tdv_measure_ws_free(tdv_measure_ws *ws) {
 }
 
 const tdv_ltc *tdv_measure_ltc(const tdv_measure_ws *ws) { return ws->ltc; }
+
+tdv_measure_reference *tdv_measure_reference_of(tdv_measure_ws *ws) { return &ws->ref; }
 
 /* 80/20 percentile spread of the cell coordinates c[] (cells only). */
 static double spread(tdv_measure_ws *ws, const double *c, tdv_idx ncell) {
@@ -141,15 +141,15 @@ static tdv_status shape(tdv_measure_ws *ws, tdv_idx ncell, int set_reference, td
   second_moment(ws, ncell, M);
   if (!(dx > 0) || !(dy > 0))
     return TDV_FAIL(err, TDV_EDEGEN, "measure: cell patch has zero spread (dx %g, dy %g)", dx, dy);
-  if (set_reference || !ws->has_reference) {
-    if (!sym_isqrt(M, ws->m0_isqrt))
+  if (set_reference || !ws->ref.has_reference) {
+    if (!sym_isqrt(M, ws->ref.m0_isqrt))
       return TDV_FAIL(err, TDV_EDEGEN, "measure: reference second moment is singular");
-    ws->dx0 = dx;
-    ws->dy0 = dy;
-    ws->has_reference = 1;
+    ws->ref.dx0 = dx;
+    ws->ref.dy0 = dy;
+    ws->ref.has_reference = 1;
   }
-  out->elongation = sqrt((dx / dy) / (ws->dx0 / ws->dy0));
-  out->aspect_ratio = relative_aspect(ws->m0_isqrt, M);
+  out->elongation = sqrt((dx / dy) / (ws->ref.dx0 / ws->ref.dy0));
+  out->aspect_ratio = relative_aspect(ws->ref.m0_isqrt, M);
   if (!isfinite(out->elongation) || !isfinite(out->aspect_ratio))
     return TDV_FAIL(err, TDV_ERANGE, "measure: non-finite patch shape (elongation %g, aspect %g)",
                     out->elongation, out->aspect_ratio);

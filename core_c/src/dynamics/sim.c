@@ -5,6 +5,8 @@
  * and every workspace (allocated once, in tdv_sim_alloc).  Does not write
  * files (app/cmd_run.c does) and does not print.
  */
+#define _POSIX_C_SOURCE 200809L /* open_memstream */
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,7 +15,9 @@
 #include <gsl/gsl_rng.h>
 
 #include "internal.h"
+#include "tdv/tdv_checkpoint.h"
 #include "tdv/tdv_cycles.h"
+#include "tdv/tdv_events.h"
 #include "tdv/tdv_flatten.h"
 #include "tdv/tdv_gauge.h"
 #include "tdv/tdv_init.h"
@@ -22,6 +26,7 @@
 #include "tdv/tdv_sim.h"
 #include "tdv/tdv_t1.h"
 #include "tdv/tdv_tension.h"
+#include "tdv/tdv_version.h"
 #include "tdv/tdv_voronoi.h"
 
 struct tdv_sim {
@@ -48,7 +53,9 @@ struct tdv_sim {
   void *hook_ctx;
   double *cc;                  /* [2nf] cell vertices at the last measurement */
   tdv_measure_ws *measure;
+  tdv_events *events;          /* the last T1 stage's flips ([output] events = 1) */
 
+  int32_t sizes[3];            /* nv, ne, nf */
   int64_t step;
   int64_t t1_total, t1_since_row, refused_since_row, step_at_row;
   double t1_cos_sum, t1_sin_sum; /* cos, sin 2 theta of the listed flips since the row */
@@ -56,8 +63,55 @@ struct tdv_sim {
   int measured;
 };
 
+/* The checkpoint's blocks beyond the state: the scene it was written with,
+   then the state, then the caller's own.  At most this many of the state. */
+#define SIM_STATE_ITEMS 32
+
+/* Every piece of state the run continues from, as the blocks of its
+   checkpoint (tdv_checkpoint.h) in a fixed order: a resumed run reads them
+   back into the same places.  A new piece of run state is one line here.
+   Workspaces and what is recomputed from these (cell vertices of the
+   Voronoi model, LTCs, the backup of a step) are not state. */
+static tdv_status state_items(tdv_sim *s, tdv_checkpoint_item *it, size_t *n, tdv_err *err) {
+  tdv_mesh *m = s->mesh;
+  const size_t nv = (size_t)m->nv, ne = (size_t)m->ne, nhe = 2 * ne, nf = (size_t)m->nf;
+  void *solver;
+  size_t solver_bytes, k = 0;
+  tdv_status st = tdv_flatten_ws_save(s->flatten_ws, s->geo, &solver, &solver_bytes, err);
+  if (st != TDV_OK) return st;
+#define STATE(name, ptr, count) \
+  (it[k++] = (tdv_checkpoint_item){(name), (void *)(ptr), (count) * sizeof *(ptr)})
+  STATE("sizes", s->sizes, 3);
+  STATE("step", &s->step, 1);
+  STATE("t1_total", &s->t1_total, 1);
+  STATE("t1_since_row", &s->t1_since_row, 1);
+  STATE("refused_since_row", &s->refused_since_row, 1);
+  STATE("step_at_row", &s->step_at_row, 1);
+  STATE("measured", &s->measured, 1);
+  STATE("mesh.x", m->x, nv);
+  STATE("mesh.y", m->y, nv);
+  STATE("mesh.vert_he", m->vert_he, nv);
+  STATE("mesh.he_next", m->he_next, nhe);
+  STATE("mesh.he_prev", m->he_prev, nhe);
+  STATE("mesh.he_orig", m->he_orig, nhe);
+  STATE("mesh.he_face", m->he_face, nhe);
+  STATE("mesh.face_he", m->face_he, nf);
+  STATE("tension.T", s->fields->T, nhe);
+  STATE("tension.Tp", s->fields->Tp, nhe);
+  STATE("ring", s->ring, nf);
+  STATE("t1.last_flip", s->last_flip, ne);
+  STATE("flatten.report", &s->flatten_report, 1);
+  STATE("flatten.solver", (unsigned char *)solver, solver_bytes);
+  STATE("measure.reference", tdv_measure_reference_of(s->measure), 1);
+  STATE("rng", (unsigned char *)gsl_rng_state(s->rng), gsl_rng_size(s->rng));
+#undef STATE
+  *n = k;
+  return TDV_OK;
+}
+
 const tdv_mesh *tdv_sim_mesh(const tdv_sim *s) { return s->mesh; }
 const tdv_fields *tdv_sim_fields(const tdv_sim *s) { return s->fields; }
+int64_t tdv_sim_step_count(const tdv_sim *s) { return s->step; }
 const double *tdv_sim_cell_vertices(const tdv_sim *s) { return s->cc; }
 const unsigned char *tdv_sim_ring(const tdv_sim *s) { return s->ring; }
 
@@ -98,6 +152,7 @@ static void configure(tdv_sim *s) {
   s->t1 = tdv_t1_opts_default();
   s->t1.threshold = sc->t1_threshold;
   s->t1.refractory = sc->t1_refractory;
+  s->t1.observe = sc->events ? tdv_events_observe : NULL;
 }
 
 /* The initial tension triangulation, its tensions and its boundary ring:
@@ -156,13 +211,20 @@ static tdv_status alloc_workspaces(tdv_sim *s, tdv_err *err) {
   if (!s->backup_fields || !s->flatten_ws || !s->measure || !s->t1_ws || !s->cycles || !s->lbar ||
       !s->last_flip || !s->cc || !s->flipped)
     return TDV_ENOMEM;
+  if (s->scene.events) {
+    if (!(s->events = tdv_events_alloc(m->ne, s->geo, err))) return TDV_ENOMEM;
+    s->t1.observe_ctx = s->events;
+  }
   for (e = 0; e < m->ne; e++) s->last_flip[e] = INT64_MIN;
+  s->sizes[0] = m->nv;
+  s->sizes[1] = m->ne;
+  s->sizes[2] = m->nf;
   return TDV_OK;
 }
 
-tdv_sim *tdv_sim_alloc(const tdv_scene *sc, const tdv_geom *geo, tdv_err *err) {
+/* The sim without its state: scene, options, the seeded generator. */
+static tdv_sim *sim_new(const tdv_scene *sc, const tdv_geom *geo, tdv_err *err) {
   tdv_sim *s = tdvi_calloc(1, sizeof *s, "simulation", err);
-  tdv_status st;
   if (!s) return NULL;
   s->scene = *sc;
   s->geo = geo;
@@ -174,6 +236,13 @@ tdv_sim *tdv_sim_alloc(const tdv_scene *sc, const tdv_geom *geo, tdv_err *err) {
     return NULL;
   }
   gsl_rng_set(s->rng, (unsigned long)sc->seed);
+  return s;
+}
+
+tdv_sim *tdv_sim_alloc(const tdv_scene *sc, const tdv_geom *geo, tdv_err *err) {
+  tdv_sim *s = sim_new(sc, geo, err);
+  tdv_status st;
+  if (!s) return NULL;
   st = build_initial(s, err);
   if (st == TDV_OK) st = tdv_tension_opts_check(&s->tension, err);
   if (st == TDV_OK) st = tdv_flatten_opts_check(&s->flatten, err);
@@ -201,6 +270,7 @@ void tdv_sim_free(tdv_sim *s) {
   free(s->last_flip);
   free(s->cc);
   free(s->flipped);
+  tdv_events_free(s->events);
   free(s);
 }
 
@@ -270,6 +340,7 @@ static tdv_status stage_failed(tdv_sim *s, const char *stage, tdv_status st, tdv
   }
   copy_state(s->mesh, s->fields, s->backup, s->backup_fields);
   s->nflipped = 0;
+  if (s->events) tdv_events_start(s->events, s->step, (double)s->step * s->scene.dt);
   enter_stage(s, TDV_STAGE_DONE);
   return st;
 }
@@ -308,6 +379,7 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
         interface length (eq:Delaunay). */
   /* 5. T1s: most negative interface first, handover onto the new edge. */
   enter_stage(s, TDV_STAGE_T1);
+  if (s->events) tdv_events_start(s->events, s->step + 1, (double)(s->step + 1) * s->scene.dt);
   st = tdv_t1_stage(s->mesh, s->fields, s->geo, &s->t1, s->step + 1, s->last_flip, s->flipped,
                     s->flipped_cap, s->t1_ws, &t1, err);
   if (st != TDV_OK) return stage_failed(s, "t1", st, err);
@@ -394,4 +466,126 @@ tdv_status tdv_sim_row_write(FILE *out, const tdv_sim_row *r, tdv_err *err) {
                   r->boundary_angle, (long long)r->t1_cycles, r->q_reset, r->t1_Nx, r->t1_Ny);
   if (n < 0) return TDV_FAIL(err, TDV_EIO, "series: write failed");
   return TDV_OK;
+}
+
+const tdv_event *tdv_sim_last_events(const tdv_sim *s, tdv_idx *n) {
+  *n = 0;
+  return s->events ? tdv_events_list(s->events, n) : NULL;
+}
+
+tdv_status tdv_sim_update_cells(tdv_sim *s, tdv_err *err) {
+  return tdv_voronoi_vertices(s->mesh, s->geo, s->cc, err);
+}
+
+/* ---- checkpoint and resume ---------------------------------------------- */
+
+/* The resolved scene as text (tdv_scene_write), the checkpoint's first
+   block: a resumed run must have been given the scene it stopped with. */
+static tdv_status scene_text(const tdv_scene *sc, char **text, size_t *len, tdv_err *err) {
+  FILE *fp = open_memstream(text, len);
+  tdv_status st;
+  if (!fp) return TDV_FAIL(err, TDV_ENOMEM, "sim: no memory for the scene text");
+  st = tdv_scene_write(fp, sc, err);
+  if (fclose(fp) != 0 && st == TDV_OK) st = TDV_FAIL(err, TDV_ENOMEM, "sim: scene text");
+  if (st != TDV_OK) {
+    free(*text);
+    *text = NULL;
+  }
+  return st;
+}
+
+/* items[0] the scene, then the state, then extra[nextra]. */
+static tdv_status all_items(tdv_sim *s, char *scene, size_t scene_len,
+                            const tdv_checkpoint_item *extra, size_t nextra,
+                            tdv_checkpoint_item **items, size_t *n, tdv_err *err) {
+  size_t ns = 0;
+  tdv_status st;
+  if (nextra && !extra) return TDV_FAIL(err, TDV_EINVAL, "sim: NULL extra items");
+  *items = tdvi_calloc(1 + SIM_STATE_ITEMS + nextra, sizeof **items, "checkpoint items", err);
+  if (!*items) return TDV_ENOMEM;
+  (*items)[0] = (tdv_checkpoint_item){"scene", scene, scene_len};
+  if ((st = state_items(s, *items + 1, &ns, err)) != TDV_OK) return st;
+  for (size_t i = 0; i < nextra; i++) (*items)[1 + ns + i] = extra[i];
+  *n = 1 + ns + nextra;
+  return TDV_OK;
+}
+
+tdv_status tdv_sim_checkpoint(tdv_sim *s, const char *path, const tdv_checkpoint_item *extra,
+                              size_t nextra, tdv_err *err) {
+  char *scene = NULL;
+  size_t len = 0, n = 0;
+  tdv_checkpoint_item *items = NULL;
+  tdv_status st = scene_text(&s->scene, &scene, &len, err);
+  if (st == TDV_OK) st = all_items(s, scene, len, extra, nextra, &items, &n, err);
+  if (st == TDV_OK) st = tdv_checkpoint_write(path, tdv_revision(), items, n, err);
+  free(items);
+  free(scene);
+  return st;
+}
+
+/* The first line where two texts differ (1-based). */
+static int first_difference(const char *a, size_t na, const char *b, size_t nb) {
+  int line = 1;
+  for (size_t i = 0; i < na && i < nb && a[i] == b[i]; i++) line += a[i] == '\n';
+  return line;
+}
+
+/* The checkpoint c was written by this build for the scene of s. */
+static tdv_status check_origin(const tdv_sim *s, const tdv_checkpoint *c, const char *path,
+                               const char *scene, size_t len, tdv_err *err) {
+  size_t saved_len = 0;
+  const char *saved = tdv_checkpoint_find(c, "scene", &saved_len);
+  if (strcmp(tdv_checkpoint_revision(c), tdv_revision()))
+    return TDV_FAIL(err, TDV_EPARSE, "sim: checkpoint %.200s was written by tdv %.40s, this is %.40s",
+                    path, tdv_checkpoint_revision(c), tdv_revision());
+  if (!saved)
+    return TDV_FAIL(err, TDV_EPARSE, "sim: checkpoint %.200s holds no scene", path);
+  if (saved_len != len || memcmp(saved, scene, len))
+    return TDV_FAIL(err, TDV_EPARSE,
+                    "sim: the scene %.200s differs from the one checkpoint %.200s was written "
+                    "with (line %d of the resolved scene)",
+                    s->scene.path, path, first_difference(saved, saved_len, scene, len));
+  return TDV_OK;
+}
+
+/* The mesh, tensions and ring arrays of the checkpoint's sizes. */
+static tdv_status alloc_state(tdv_sim *s, const tdv_checkpoint *c, const char *path,
+                              tdv_err *err) {
+  size_t bytes = 0;
+  int32_t sz[3];
+  const void *p = tdv_checkpoint_find(c, "sizes", &bytes);
+  if (!p || bytes != sizeof sz)
+    return TDV_FAIL(err, TDV_EPARSE, "sim: checkpoint %.200s holds no mesh sizes", path);
+  memcpy(sz, p, sizeof sz);
+  if (!(s->mesh = tdv_mesh_alloc_empty(sz[0], sz[1], sz[2], err))) return TDV_EPARSE;
+  s->fields = tdv_fields_alloc(2 * s->mesh->ne, err);
+  s->ring = tdvi_calloc((size_t)s->mesh->nf, 1, "boundary ring", err);
+  return s->fields && s->ring ? TDV_OK : TDV_ENOMEM;
+}
+
+tdv_sim *tdv_sim_resume(const tdv_scene *sc, const tdv_geom *geo, const char *path,
+                        const tdv_checkpoint_item *extra, size_t nextra, tdv_err *err) {
+  tdv_sim *s = sim_new(sc, geo, err);
+  tdv_checkpoint *c = NULL;
+  tdv_checkpoint_item *items = NULL;
+  char *scene = NULL;
+  size_t len = 0, n = 0;
+  tdv_status st = s ? TDV_OK : TDV_ENOMEM;
+  if (st == TDV_OK && !(c = tdv_checkpoint_open(path, err))) st = err ? err->code : TDV_EIO;
+  if (st == TDV_OK) st = scene_text(&s->scene, &scene, &len, err);
+  if (st == TDV_OK) st = check_origin(s, c, path, scene, len, err);
+  if (st == TDV_OK) st = alloc_state(s, c, path, err);
+  if (st == TDV_OK) st = alloc_workspaces(s, err);
+  if (st == TDV_OK) st = all_items(s, scene, len, extra, nextra, &items, &n, err);
+  if (st == TDV_OK) st = tdv_checkpoint_fill(c, items, n, err);
+  if (st == TDV_OK) st = tdv_mesh_check(s->mesh, geo, err);
+  if (st == TDV_OK) st = tdv_flatten_ws_restore(s->flatten_ws, geo, err);
+  free(items);
+  free(scene);
+  tdv_checkpoint_close(c);
+  if (st != TDV_OK) {
+    tdv_sim_free(s);
+    return NULL;
+  }
+  return s;
 }

@@ -179,6 +179,8 @@ tdv_t1_opts tdv_t1_opts_default(void) {
   o.threshold = TDV_DEFAULT_T1_THRESHOLD;
   o.refractory = TDV_DEFAULT_T1_REFRACTORY;
   o.max_flips = 0;
+  o.observe = NULL;
+  o.observe_ctx = NULL;
   return o;
 }
 
@@ -294,6 +296,8 @@ typedef struct stage {
   int refractory;
   int64_t step;
   int64_t *last_flip;      /* [ne] or NULL */
+  tdv_t1_observer observe; /* or NULL */
+  void *observe_ctx;
   unsigned char *refused;  /* [ne]: refused by the mesh in this stage */
   heap *h;                 /* the workspace's candidate heap */
   tdv_idx recent[T1_RECENT]; /* ring of the last flipped edges */
@@ -387,8 +391,11 @@ static tdv_status flip_one(stage *s, tdv_idx e, tdv_t1_report *rep,
                            tdv_idx *flipped, tdv_idx flipped_cap,
                            tdv_err *err) {
   tdv_err local;
-  tdv_status st = s->f ? tdv_t1_apply(s->m, s->f, e, s->geo, &local)
-                       : tdv_mesh_flip(s->m, e, s->geo, &local);
+  tdv_status st;
+  if (s->observe && (st = s->observe(s->observe_ctx, s->m, s->f, e, 1, err)) != TDV_OK)
+    return st;
+  st = s->f ? tdv_t1_apply(s->m, s->f, e, s->geo, &local)
+            : tdv_mesh_flip(s->m, e, s->geo, &local);
   if (st == TDV_ETOPO || st == TDV_EDEGEN) {
     s->refused[e] = 1;
     rep->refused++;
@@ -402,6 +409,8 @@ static tdv_status flip_one(stage *s, tdv_idx e, tdv_t1_report *rep,
   s->recent[rep->flips % T1_RECENT] = e;
   rep->flips++;
   if (s->last_flip) s->last_flip[e] = s->step;
+  if (s->observe && (st = s->observe(s->observe_ctx, s->m, s->f, e, 0, err)) != TDV_OK)
+    return st;
   return reconsider(s, e, err);
 }
 
@@ -433,6 +442,8 @@ tdv_status tdv_t1_stage(tdv_mesh *m, tdv_fields *f, const tdv_geom *geo,
   s.refractory = opt->refractory;
   s.step = step;
   s.last_flip = last_flip;
+  s.observe = opt->observe;
+  s.observe_ctx = opt->observe_ctx;
   s.h = &ws->h;
   /* A stage that failed may have left candidates behind. */
   while (s.h->n > 0) s.h->pos[s.h->a[--s.h->n].e] = TDV_NONE;

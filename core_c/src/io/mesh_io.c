@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "tdv/tdv_file.h"
 #include "tdv/tdv_mesh_io.h"
 #include "tdv/tdv_voronoi.h"
 
@@ -126,17 +127,17 @@ tdv_status tdv_mesh_io_write_path(const char *path, const tdv_mesh *m,
                                   const tdv_fields *f, const double *cc,
                                   const unsigned char *ring,
                                   const char *revision, tdv_err *err) {
-  FILE *fp;
+  tdv_file_atomic af;
   tdv_status st;
   if (!path) return TDV_FAIL(err, TDV_EINVAL, "mesh_io: NULL path");
-  fp = fopen(path, "w");
-  if (!fp)
-    return TDV_FAIL(err, TDV_EIO, "mesh_io %s: cannot open for writing: %s",
-                    path, strerror(errno));
-  st = tdv_mesh_io_write(fp, m, f, cc, ring, revision, err);
-  if (fclose(fp) != 0 && st == TDV_OK)
-    st = TDV_FAIL(err, TDV_EIO, "mesh_io %s: close failed", path);
-  return st;
+  st = tdv_file_atomic_open(&af, path, err);
+  if (st != TDV_OK) return st;
+  st = tdv_mesh_io_write(af.fp, m, f, cc, ring, revision, err);
+  if (st != TDV_OK) {
+    tdv_file_atomic_discard(&af);
+    return st;
+  }
+  return tdv_file_atomic_commit(&af, err);
 }
 
 /* ---- reading ------------------------------------------------------------ */

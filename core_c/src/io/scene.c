@@ -91,6 +91,8 @@ static const tdv_ini_key keys[] = {
     {"source", "angle", TDV_INI_DOUBLE, OFF(source_angle), -7, 7, NULL, 0, "axis of N_S, radians"},
     {"output", "pictures", TDV_INI_INT, OFF(pictures), 0, 1, NULL, 0,
      "1: write first.png and final.png"},
+    {"output", "events", TDV_INI_INT, OFF(events), 0, 1, NULL, 0,
+     "1: write events.csv, one row per T1 flip (tdv_events.h)"},
 };
 
 static const tdv_ini_schema schema = {sections, sizeof sections / sizeof sections[0], keys,
@@ -131,6 +133,7 @@ tdv_scene tdv_scene_default(void) {
   sc.source_strength = 0;
   sc.source_angle = 0;
   sc.pictures = 1;
+  sc.events = 0;
   sc.path = "(defaults)";
   return sc;
 }

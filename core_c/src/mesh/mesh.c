@@ -38,6 +38,15 @@ static tdv_mesh *mesh_new(tdv_idx nv, tdv_idx ne, tdv_idx nf, tdv_err *err) {
   return m;
 }
 
+tdv_mesh *tdv_mesh_alloc_empty(tdv_idx nv, tdv_idx ne, tdv_idx nf, tdv_err *err) {
+  if (nv < 3 || ne < 3 || nf < 1) {
+    TDV_FAIL(err, TDV_EINVAL, "mesh: empty mesh of %d vertices, %d edges, %d faces", (int)nv,
+             (int)ne, (int)nf);
+    return NULL;
+  }
+  return mesh_new(nv, ne, nf, err);
+}
+
 void tdv_mesh_free(tdv_mesh *m) {
   if (!m) return;
   free(m->x);
