@@ -4,7 +4,9 @@
 #   tdv_meanfield  the mean-field model (src/meanfield); links tdv_common only
 #   tdv_core       the tension triangulation: mesh and geometry (src/mesh),
 #                  dynamics (src/dynamics), initial conditions (src/init), file
-#                  formats and pictures (src/io), hand-built cases (src/cases)
+#                  formats, pictures and sweep files (src/io), hand-built cases
+#                  (src/cases); links tdv_meanfield for the sweep summary's
+#                  eq:total-CE
 #   tdv_geom_cgal  the geometry table filled from the CGAL bridge (geom_cgal/)
 #   tdv_oracle     exact GMP-rational predicate signs (oracle/): tests, bench
 #   tdv_bench      the benchmarks of `tdv bench` (bench/)
@@ -46,7 +48,7 @@ target_compile_options(tdv_core PRIVATE ${TDV_WARNINGS})
 if(TDV_MESH_CHECK)
   target_compile_definitions(tdv_core PUBLIC TDV_MESH_CHECK=1)
 endif()
-target_link_libraries(tdv_core PUBLIC tdv_common PkgConfig::GSL PkgConfig::CAIRO)
+target_link_libraries(tdv_core PUBLIC tdv_common tdv_meanfield PkgConfig::GSL PkgConfig::CAIRO)
 
 # The geometric traits filled from the bridge; the only core code that sees tdvcg.h.
 add_library(tdv_geom_cgal STATIC geom_cgal/geom_cgal.c)
@@ -79,7 +81,8 @@ target_link_libraries(tdv_bench PUBLIC tdv_app_support tdv_geom_cgal tdv_oracle 
 
 # The command-line program: app/tdv.c dispatches to app/cmd_<name>.c.  tdv.c
 # is the only caller of exit().
-file(GLOB TDV_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/cmd_*.c)
+file(GLOB TDV_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/cmd_*.c
+     ${CMAKE_CURRENT_SOURCE_DIR}/app/sweep_*.c)
 add_executable(tdv app/tdv.c ${TDV_APP_SOURCES})
 target_compile_options(tdv PRIVATE ${TDV_WARNINGS})
 target_link_libraries(tdv PRIVATE tdv_bench tdv_app_support tdv_geom_cgal tdv_oracle tdv_core

@@ -25,6 +25,7 @@ int tdv_cmd_kite(int argc, char **argv);
 int tdv_cmd_ltc(int argc, char **argv);
 int tdv_cmd_case(int argc, char **argv);
 int tdv_cmd_bench(int argc, char **argv);
+int tdv_cmd_sweep(int argc, char **argv);
 
 /** Exit code for a status: input errors (EPARSE, EINVAL, EIO while reading
  *  input) are 2, everything else that failed is 1.  reading_input says
@@ -37,6 +38,14 @@ void tdv_app_report(const char *cmd, tdv_status s, const tdv_err *err);
 
 /** Print a usage error "tdv CMD: what\nusage: ..." and return 2. */
 int tdv_app_usage(const char *cmd, const char *what);
+
+/** Catch SIGINT and SIGTERM: each sets the stop signal (async-signal-safe,
+ *  a sig_atomic_t); a second one changes nothing (a stop takes a step and
+ *  a few writes; SIGKILL still ends the process at once). */
+void tdv_app_catch_stop(void);
+
+/** The signal caught since tdv_app_catch_stop, or 0. */
+int tdv_app_stop_signal(void);
 
 #define TDV_APP_MAX_SETS 64
 

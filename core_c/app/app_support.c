@@ -1,18 +1,37 @@
 /*
  * app_support.c -- what the subcommands and the benchmarks share: exit
  * codes, error reports, argument parsing of the scene commands (run,
- * meanfield, check), output folders and folders of cases.
+ * meanfield, check), output folders, folders of cases, and the signals
+ * that stop a run or a sweep.
  */
 #define _POSIX_C_SOURCE 200809L
 
 #include <dirent.h>
 #include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
 #include "app.h"
+
+/* The signal that asked to stop (0: none); set by on_stop_signal only. */
+static volatile sig_atomic_t stop_signal = 0;
+
+static void on_stop_signal(int signo) { stop_signal = signo; }
+
+void tdv_app_catch_stop(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+}
+
+int tdv_app_stop_signal(void) { return (int)stop_signal; }
 
 int tdv_app_exit_code(tdv_status s, int reading_input) {
   if (s == TDV_OK) return TDV_EXIT_OK;

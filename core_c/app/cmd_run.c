@@ -41,24 +41,6 @@
  * one write(2), so no kill leaves a partial row. */
 #define ROW_BUFFER (1 << 16)
 
-/* The signal that asked the run to stop (0: none); set by on_signal only. */
-static volatile sig_atomic_t stop_signal = 0;
-
-static void on_signal(int signo) { stop_signal = signo; }
-
-/* SIGINT and SIGTERM set stop_signal; a second one changes nothing (a
- * stop takes one step and a few writes; SIGKILL still ends the run at
- * once, and the files stay whole). */
-static void catch_stop_signals(void) {
-  struct sigaction sa;
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESTART;
-  sigaction(SIGINT, &sa, NULL);
-  sigaction(SIGTERM, &sa, NULL);
-}
-
 typedef struct run_files {
   char dir[1024];
   FILE *series, *events;
@@ -302,7 +284,7 @@ static tdv_status run(const tdv_scene *sc, run_files *rf, int resume, long stop_
     }
   }
   for (k = out->good_steps + 1; s == TDV_OK && k <= steps; k++) {
-    if (stop_signal) {
+    if (tdv_app_stop_signal()) {
       out->stopped = 1;
       break;
     }
@@ -443,7 +425,7 @@ int tdv_cmd_run(int argc, char **argv) {
     tdv_app_report("run", s, &err);
     return TDV_EXIT_FAILED;
   }
-  catch_stop_signals();
+  tdv_app_catch_stop();
   write_status(&rf, "running");
   s = run(&sc, &rf, resume != NULL, stop_after, &out, &err);
   if (s != TDV_OK) {
@@ -458,7 +440,7 @@ int tdv_cmd_run(int argc, char **argv) {
   if (out.stopped) {
     char what[256];
     snprintf(what, sizeof what, "stopped by signal %d after step %ld of %ld; resume with "
-             "`tdv run --resume %.100s`", (int)stop_signal, out.good_steps,
+             "`tdv run --resume %.100s`", tdv_app_stop_signal(), out.good_steps,
              tdv_scene_steps(&sc), rf.dir);
     write_status(&rf, "%d %s", TDV_EXIT_STOPPED, what);
     fprintf(stderr, "tdv run: %s\n", what);

@@ -22,14 +22,21 @@ typedef struct command {
 
 static const command commands[] = {
     {"run", tdv_cmd_run,
-     "tdv run SCENE [--out DIR] [--set SECTION.KEY=VALUE]...   simulate; writes DIR (default "
-     "runs/<scene>)\n"},
+     "tdv run SCENE [--out DIR] [--set SECTION.KEY=VALUE]... [--stop-after STEP]\n"
+     "                                                         simulate; writes DIR (default "
+     "runs/<scene>)\n"
+     "tdv run --resume DIR [--stop-after STEP]                 continue a stopped run from "
+     "DIR/checkpoint\n"},
+    {"sweep", tdv_cmd_sweep,
+     "tdv sweep SWEEP --out DIR [--engine local|slurm] [--jobs N] [--no-wait]\n"
+     "                                                         every run of a sweep file; "
+     "DIR/summary.csv\n"},
     {"meanfield", tdv_cmd_meanfield,
      "tdv meanfield SCENE [--out DIR] [--set ...] [--from-run RUNDIR]\n"
      "                                                         mean-field model; writes DIR\n"},
     {"check", tdv_cmd_check,
-     "tdv check SCENE [--set ...]                              validate; print the resolved "
-     "scene\n"},
+     "tdv check SCENE [--set ...] | SWEEP                      validate; print the resolved "
+     "scene, or a sweep's runs\n"},
     {"kite", tdv_cmd_kite,
      "tdv kite CASE | DIR                                      one hand-built kite (JSON), or a "
      "table of a folder of cases\n"},
@@ -48,7 +55,8 @@ static const command commands[] = {
 static const char help_line[] =
     "tdv --help | COMMAND --help | --version                  this text, one command's, the "
     "version and revision\n";
-static const char exit_line[] = "exit status: 0 success, 1 the run failed, 2 bad usage or bad input\n";
+static const char exit_line[] =
+    "exit status: 0 success, 1 the run failed, 2 bad usage or bad input, 3 stopped (resumable)\n";
 
 /* Each line of text indented by two blanks. */
 static void put_indented(FILE *out, const char *text) {
