@@ -38,7 +38,9 @@ table read_csv(const std::string &path) {
   while (std::getline(hs, cell, ',')) names.push_back(cell);
   while (std::getline(in, line)) {
     std::stringstream ls(line);
-    for (size_t k = 0; std::getline(ls, cell, ','); k++) cols[names.at(k)].push_back(std::stod(cell));
+    for (size_t k = 0; std::getline(ls, cell, ','); k++)
+      cols[names.at(k)].push_back(cell.empty() ? NAN : std::stod(cell));
+    if (line.back() == ',') cols[names.back()].push_back(NAN);
   }
   return cols;
 }
@@ -96,6 +98,29 @@ TEST_CASE("events.csv: one row per flip, t1_total rows, each the kite of its fli
     both_largest += ev.at("alpha_largest")[i] == 1 && ev.at("alpha_prime_largest")[i] == 1;
   }
   CHECK(both_largest > 0);
+  // qmin of a face is empty until it has flipped once; then it is at most
+  // its q right after its previous flip (the minimum starts there) and at
+  // least 0.  Faces keep their ids across flips, so the previous flip of
+  // face f is the last earlier row naming f.
+  long followed = 0;
+  for (size_t i = 0; i < n; i++)
+    for (int side = 0; side < 2; side++) {
+      const double f = ev.at(side ? "face1" : "face0")[i];
+      const double qmin = ev.at(side ? "qmin_bad" : "qmin_abc")[i];
+      double after = NAN;
+      for (size_t j = 0; j < i; j++) {
+        if (ev.at("face0")[j] == f) after = ev.at("q_dca")[j];
+        if (ev.at("face1")[j] == f) after = ev.at("q_cdb")[j];
+      }
+      INFO("row " << i << " face " << f);
+      CHECK(std::isnan(qmin) == std::isnan(after));
+      if (!std::isnan(after)) {
+        CHECK(qmin <= after);
+        CHECK(qmin >= 0);
+        followed++;
+      }
+    }
+  CHECK(followed > 10);
 }
 
 TEST_CASE("events.csv: the handover columns are tdv kite's closed forms", "[regress][events]") {

@@ -7,10 +7,16 @@
  *
  * Labels are those of tdv_mesh_flip: the old diagonal a->b (half-edge 2e)
  * between faces (a, b, c) and (b, a, d) becomes the new diagonal c-d
- * between faces (d, c, a) and (c, d, b); the face ids are kept (the face
- * of 2e is abc before and dca after).  Angles in radians, positions and
- * tensions in tension space.  Observes the T1 stage (tdv_t1_observer);
- * computes, does not decide.
+ * between faces (d, c, a) and (c, d, b); the face ids are kept (face0, the
+ * face of 2e, is abc before and dca after; face1 is bad, then cdb).
+ * Angles in radians, positions and tensions in tension space.
+ *
+ * The minimum of q after T1s (PAPER: sec:mean_field, the estimate of q0):
+ * from its flip on, a face's q is followed at the end of every step; when
+ * the face flips again its record gives the smallest q it reached since
+ * the flip before (qmin_abc, qmin_bad; none when the face had not flipped
+ * since t = 0).  That minimum is state of the run (a checkpoint keeps it).
+ * Observes the T1 stage (tdv_t1_observer); computes, does not decide.
  */
 #ifndef TDV_EVENTS_H
 #define TDV_EVENTS_H
@@ -26,11 +32,14 @@ typedef struct tdv_event {
   double t;                    /* its time, tau */
   tdv_idx edge;                /* the edge id (kept by the flip) */
   tdv_idx a, b, c, d;          /* old diagonal a-b, new diagonal c-d */
+  tdv_idx face0, face1;        /* the faces of 2e and 2e+1 (ids kept) */
   double length;               /* signed interface length of a-b before */
   double alpha, alpha_prime;   /* angles at c in abc and at d in bad */
   int alpha_largest;           /* 1: alpha >= the other two angles of abc */
   int alpha_prime_largest;     /* 1: alpha' >= the other two of bad */
   double q_abc, psi_abc, q_bad, psi_bad; /* LTC of the faces before */
+  double qmin_abc, qmin_bad;   /* least q of each face since its previous
+                                  flip; -1: none (written as an empty field) */
   double q_dca, psi_dca, q_cdb, psi_cdb; /* LTC of the new faces after */
   double angle;                /* orientation of c - d in [0, pi) */
   double Ta_before, Tp_before; /* active and passive tension of a-b (mean
@@ -41,10 +50,11 @@ typedef struct tdv_event {
 /** The events of one T1 stage. */
 typedef struct tdv_events tdv_events;
 
-/** A log for a stage of up to cap flips before it grows (it doubles when a
- *  stage flips more); geo (kept by pointer) decides the LTCs' degeneracy.
- *  NULL on failure (TDV_EINVAL for cap < 1, TDV_ENOMEM). */
-tdv_events *tdv_events_alloc(tdv_idx cap, const tdv_geom *geo, tdv_err *err);
+/** A log for meshes of nf faces and stages of up to cap flips before it
+ *  grows (it doubles when a stage flips more); geo (kept by pointer)
+ *  decides the LTCs' degeneracy.  NULL on failure (TDV_EINVAL for cap or
+ *  nf < 1, TDV_ENOMEM). */
+tdv_events *tdv_events_alloc(tdv_idx cap, tdv_idx nf, const tdv_geom *geo, tdv_err *err);
 
 /** Free; NULL is a no-op. */
 void tdv_events_free(tdv_events *ev);
@@ -58,6 +68,17 @@ void tdv_events_start(tdv_events *ev, int64_t step, double t);
  *  grow. */
 tdv_status tdv_events_observe(void *ctx, const tdv_mesh *m, const tdv_fields *f, tdv_idx e,
                               int before, tdv_err *err);
+
+/** After a good step: the faces flipped in it start their minimum of q
+ *  from their state after the flip, and every face followed takes its q
+ *  at the end of the step into its minimum.  A failed step is not passed
+ *  here, so it leaves the minima as they were.  Errors: TDV_EDEGEN from
+ *  the LTC of a flat face (naming it).  O(faces followed). */
+tdv_status tdv_events_step_done(tdv_events *ev, const tdv_mesh *m, tdv_err *err);
+
+/** The state the log keeps across steps, the minima of q [nf] (-1: face
+ *  not followed), to save and restore with a run. */
+double *tdv_events_state(tdv_events *ev, size_t *count);
 
 /** The events since tdv_events_start, in flip order; *n their count. */
 const tdv_event *tdv_events_list(const tdv_events *ev, tdv_idx *n);

@@ -21,28 +21,53 @@ struct tdv_events {
   double t;
   tdv_event *list;
   tdv_idx n, cap;
+  tdv_idx nf;
+  double *qmin; /* [nf] least q since the face's last flip; -1: not followed */
 };
 
-tdv_events *tdv_events_alloc(tdv_idx cap, const tdv_geom *geo, tdv_err *err) {
+tdv_events *tdv_events_alloc(tdv_idx cap, tdv_idx nf, const tdv_geom *geo, tdv_err *err) {
   tdv_events *ev;
-  if (cap < 1 || !geo) {
-    TDV_FAIL(err, TDV_EINVAL, "events: capacity %d or NULL geometry", (int)cap);
+  if (cap < 1 || nf < 1 || !geo) {
+    TDV_FAIL(err, TDV_EINVAL, "events: capacity %d, %d faces or NULL geometry", (int)cap,
+             (int)nf);
     return NULL;
   }
   if (!(ev = tdvi_calloc(1, sizeof *ev, "event log", err))) return NULL;
-  if (!(ev->list = tdvi_calloc((size_t)cap, sizeof *ev->list, "event log", err))) {
-    free(ev);
+  ev->list = tdvi_calloc((size_t)cap, sizeof *ev->list, "event log", err);
+  ev->qmin = tdvi_calloc((size_t)nf, sizeof *ev->qmin, "event log minima", err);
+  if (!ev->list || !ev->qmin) {
+    tdv_events_free(ev);
     return NULL;
   }
+  for (tdv_idx f = 0; f < nf; f++) ev->qmin[f] = -1;
   ev->geo = geo;
   ev->cap = cap;
+  ev->nf = nf;
   return ev;
 }
 
 void tdv_events_free(tdv_events *ev) {
   if (!ev) return;
   free(ev->list);
+  free(ev->qmin);
   free(ev);
+}
+
+double *tdv_events_state(tdv_events *ev, size_t *count) {
+  *count = (size_t)ev->nf;
+  return ev->qmin;
+}
+
+/* The least q of face f since its last flip: from a flip earlier in this
+   stage (its state after that flip; the minima take the stage's flips only
+   when the step is done), else the minimum followed so far. */
+static double qmin_of(const tdv_events *ev, tdv_idx f) {
+  for (tdv_idx i = ev->n; i-- > 0;) {
+    const tdv_event *r = &ev->list[i];
+    if (r->face0 == f) return r->q_dca;
+    if (r->face1 == f) return r->q_cdb;
+  }
+  return ev->qmin[f];
 }
 
 void tdv_events_start(tdv_events *ev, int64_t step, double t) {
@@ -111,6 +136,10 @@ static tdv_status before_flip(tdv_events *ev, const tdv_mesh *m, const tdv_field
   r->b = k[1];
   r->c = k[2];
   r->d = k[3];
+  r->face0 = m->he_face[2 * e];
+  r->face1 = m->he_face[2 * e + 1];
+  r->qmin_abc = qmin_of(ev, r->face0);
+  r->qmin_bad = qmin_of(ev, r->face1);
   point(m, k[0], a);
   point(m, k[1], b);
   point(m, k[2], c);
@@ -155,20 +184,62 @@ tdv_status tdv_events_observe(void *ctx, const tdv_mesh *m, const tdv_fields *f,
   return before ? before_flip(ev, m, f, e, err) : after_flip(ev, m, f, e, err);
 }
 
+/* LTC q of face f of m. */
+static tdv_status face_q(const tdv_events *ev, const tdv_mesh *m, tdv_idx f, double *q,
+                         tdv_err *err) {
+  const tdv_idx h = m->face_he[f];
+  double a[2], b[2], c[2], psi;
+  point(m, m->he_orig[h], a);
+  point(m, m->he_orig[m->he_next[h]], b);
+  point(m, m->he_orig[m->he_prev[h]], c);
+  return shape(ev, a, b, c, q, &psi, err);
+}
+
+tdv_status tdv_events_step_done(tdv_events *ev, const tdv_mesh *m, tdv_err *err) {
+  if (!ev || !m || m->nf != ev->nf)
+    return TDV_FAIL(err, TDV_EINVAL, "events: NULL log or mesh of another size");
+  for (tdv_idx i = 0; i < ev->n; i++) {
+    ev->qmin[ev->list[i].face0] = ev->list[i].q_dca;
+    ev->qmin[ev->list[i].face1] = ev->list[i].q_cdb;
+  }
+  for (tdv_idx f = 0; f < m->nf; f++) {
+    double q;
+    tdv_status st;
+    if (ev->qmin[f] < 0) continue;
+    if ((st = face_q(ev, m, f, &q, err)) != TDV_OK) return st;
+    if (q < ev->qmin[f]) ev->qmin[f] = q;
+  }
+  return TDV_OK;
+}
+
+/* x with %.17g, or nothing for a negative ("none"). */
+static int put_optional(char *buf, size_t cap, double x) {
+  return x < 0 ? snprintf(buf, cap, ",") : snprintf(buf, cap, ",%.17g", x);
+}
+
 const char *tdv_events_header(void) {
-  return "step,t,edge,a,b,c,d,length,alpha,alpha_prime,alpha_largest,alpha_prime_largest,"
-         "q_abc,psi_abc,q_bad,psi_bad,q_dca,psi_dca,q_cdb,psi_cdb,angle,"
-         "Ta_before,Tp_before,Ta_after,Tp_after";
+  return "step,t,edge,a,b,c,d,face0,face1,length,alpha,alpha_prime,alpha_largest,"
+         "alpha_prime_largest,q_abc,psi_abc,q_bad,psi_bad,qmin_abc,qmin_bad,q_dca,psi_dca,"
+         "q_cdb,psi_cdb,angle,Ta_before,Tp_before,Ta_after,Tp_after";
 }
 
 size_t tdv_events_format(const tdv_event *e, char *buf, size_t cap) {
-  int n = snprintf(buf, cap,
-                   "%lld,%.17g,%d,%d,%d,%d,%d,%.17g,%.17g,%.17g,%d,%d,%.17g,%.17g,%.17g,%.17g,"
-                   "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
-                   (long long)e->step, e->t, (int)e->edge, (int)e->a, (int)e->b, (int)e->c,
-                   (int)e->d, e->length, e->alpha, e->alpha_prime, e->alpha_largest,
-                   e->alpha_prime_largest, e->q_abc, e->psi_abc, e->q_bad, e->psi_bad,
-                   e->q_dca, e->psi_dca, e->q_cdb, e->psi_cdb, e->angle, e->Ta_before,
-                   e->Tp_before, e->Ta_after, e->Tp_after);
-  return n > 0 && (size_t)n < cap ? (size_t)n : 0;
+  size_t n = 0;
+  int k = snprintf(buf, cap, "%lld,%.17g,%d,%d,%d,%d,%d,%d,%d,%.17g,%.17g,%.17g,%d,%d,%.17g,%.17g,"
+                   "%.17g,%.17g", (long long)e->step, e->t, (int)e->edge, (int)e->a, (int)e->b,
+                   (int)e->c, (int)e->d, (int)e->face0, (int)e->face1, e->length, e->alpha,
+                   e->alpha_prime, e->alpha_largest, e->alpha_prime_largest, e->q_abc,
+                   e->psi_abc, e->q_bad, e->psi_bad);
+  if (k < 0 || (size_t)k >= cap) return 0;
+  n = (size_t)k;
+  k = put_optional(buf + n, cap - n, e->qmin_abc);
+  if (k < 0 || (size_t)k >= cap - n) return 0;
+  n += (size_t)k;
+  k = put_optional(buf + n, cap - n, e->qmin_bad);
+  if (k < 0 || (size_t)k >= cap - n) return 0;
+  n += (size_t)k;
+  k = snprintf(buf + n, cap - n, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+               e->q_dca, e->psi_dca, e->q_cdb, e->psi_cdb, e->angle, e->Ta_before,
+               e->Tp_before, e->Ta_after, e->Tp_after);
+  return k > 0 && (size_t)k < cap - n ? n + (size_t)k : 0;
 }
