@@ -604,6 +604,31 @@ TEST_CASE("geom table: the cached solver through the core's table", "[bridge][sp
   CHECK(g.spd_solve(s, 0, net.ptr.data(), net.bcol.data(), net.bval.data(),
                     net.xy.data(), net.rhs.data(), x.data(), 1e-8, 500, &it, &err) ==
         TDV_EINVAL);
+  // Save and restore through the table: the copy solves to the same bits.
+  std::fill(x.begin(), x.end(), 0.0);
+  REQUIRE(g.spd_solve(s, net.np, net.ptr.data(), net.bcol.data(), net.bval.data(),
+                      net.xy.data(), net.rhs.data(), x.data(), 1e-8, 500, &it, &err) == TDV_OK);
+  tdv_spd_state st{};
+  REQUIRE(g.spd_save(s, &st, nullptr, nullptr, nullptr, nullptr, &err) == TDV_OK);
+  CHECK(st.np == net.np);
+  CHECK(st.setups == 2); // rebuilt after the failed solve above
+  std::vector<int32_t> ptr((size_t)st.np + 1), cols((size_t)st.nnz);
+  std::vector<double> vals(4 * (size_t)st.nnz), xy(2 * (size_t)st.np);
+  REQUIRE(g.spd_save(s, &st, ptr.data(), cols.data(), vals.data(), xy.data(), &err) == TDV_OK);
+  tdv_spd *copy = g.spd_alloc(&err);
+  REQUIRE(g.spd_restore(copy, &st, ptr.data(), cols.data(), vals.data(), xy.data(), &err) ==
+          TDV_OK);
+  std::vector<double> y(2 * net.np, 0.0);
+  std::fill(x.begin(), x.end(), 0.0);
+  REQUIRE(g.spd_solve(s, net.np, net.ptr.data(), net.bcol.data(), net.bval.data(),
+                      net.xy.data(), net.rhs.data(), x.data(), 1e-9, 500, &it, &err) == TDV_OK);
+  REQUIRE(g.spd_solve(copy, net.np, net.ptr.data(), net.bcol.data(), net.bval.data(),
+                      net.xy.data(), net.rhs.data(), y.data(), 1e-9, 500, &it, &err) == TDV_OK);
+  CHECK(x == y);
+  st.np = -1;
+  CHECK(g.spd_restore(copy, &st, ptr.data(), cols.data(), vals.data(), xy.data(), &err) ==
+        TDV_EINVAL);
+  g.spd_free(copy);
   g.spd_free(s);
   g.spd_free(nullptr);
 }
