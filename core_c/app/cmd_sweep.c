@@ -212,8 +212,11 @@ void sweep_task_argv(const sweep_task *t, const char *exe, char *scene, char *ar
   argv[5] = NULL;
 }
 
-/* DIR/summary.csv from every run's folder; counts of failed (or invalid)
- * and of unfinished runs. */
+/* Failed runs named on stderr, at most. */
+#define SWEEP_LISTED 20
+
+/* DIR/summary.csv from every run's folder; counts of failed (or invalid,
+ * the first SWEEP_LISTED named on stderr) and of unfinished runs. */
 static int write_summary(const tdv_sweep *sw, const char *out, int *failed, int *unfinished) {
   char path[SWEEP_PATH_MAX + 32];
   tdv_file_atomic af;
@@ -242,7 +245,8 @@ static int write_summary(const tdv_sweep *sw, const char *out, int *failed, int 
         snprintf(msg, sizeof msg, "%s", serr.msg);
       }
     }
-    *failed += st == ST_FAILED || st == ST_INVALID;
+    if ((st == ST_FAILED || st == ST_INVALID) && (*failed)++ < SWEEP_LISTED)
+      fprintf(stderr, "tdv sweep: run %s failed (status %d): %s\n", run.name, code, msg);
     *unfinished += st == ST_NEW || st == ST_STOPPED;
     s = tdv_sweep_summary_row(af.fp, sw, &run, code, msg, st == ST_FINISHED ? &stats : NULL,
                               &err);
