@@ -130,6 +130,24 @@ struct network {
   }
 };
 
+// The network after time step t of a slow drift (1 % of a spacing), as the
+// flattening's matrices change from step to step.
+void drift(network &net, int t) {
+  for (int v = 0; v < net.np; v++) {
+    net.xy[2 * v] += 0.01 * wobble(3 * v + t);
+    net.xy[2 * v + 1] += 0.01 * wobble(3 * v + t + 1);
+  }
+  for (size_t k = 0; k < net.vals.size(); k += 4) {
+    double ux, uy;
+    net.unit(net.cols[k] / 2, net.cols[k + 2] / 2, ux, uy);
+    net.vals[k] = ux;
+    net.vals[k + 1] = uy;
+    net.vals[k + 2] = -ux;
+    net.vals[k + 3] = -uy;
+  }
+  net.assemble(1e-6);
+}
+
 double max_abs(const std::vector<double> &v) {
   double s = 0;
   for (double x : v) s = std::fmax(s, std::fabs(x));
@@ -187,19 +205,7 @@ TEST_CASE("spd reuses its hierarchy: the same solution as a fresh handle",
   const int n = 2 * net.np;
   spd_ptr kept(tdvcg_spd_alloc(nullptr));
   for (int t = 0; t < 6; t++) {
-    for (int v = 0; v < net.np; v++) {
-      net.xy[2 * v] += 0.01 * wobble(3 * v + t);
-      net.xy[2 * v + 1] += 0.01 * wobble(3 * v + t + 1);
-    }
-    for (size_t k = 0; k < net.vals.size(); k += 4) {  // J at the moved points
-      double ux, uy;
-      net.unit(net.cols[k] / 2, net.cols[k + 2] / 2, ux, uy);
-      net.vals[k] = ux;
-      net.vals[k + 1] = uy;
-      net.vals[k + 2] = -ux;
-      net.vals[k + 3] = -uy;
-    }
-    net.assemble(1e-6);
+    drift(net, t);
     std::vector<double> xd(n), xk(n, 0.0), xf(n, 0.0);
     REQUIRE(tdvcg_lsq_solve(net.m, n, net.vals.size(), net.rows.data(), net.cols.data(),
                             net.vals.data(), net.b.data(), 1e-6, xd.data(), nullptr) ==
@@ -327,24 +333,6 @@ TEST_CASE("spd rebuild rules", "[bridge][spd]") {
 }
 
 namespace {
-// The network after time step t of a slow drift (1 % of a spacing), as the
-// flattening's matrices change from step to step.
-void drift(network &net, int t) {
-  for (int v = 0; v < net.np; v++) {
-    net.xy[2 * v] += 0.01 * wobble(3 * v + t);
-    net.xy[2 * v + 1] += 0.01 * wobble(3 * v + t + 1);
-  }
-  for (size_t k = 0; k < net.vals.size(); k += 4) {
-    double ux, uy;
-    net.unit(net.cols[k] / 2, net.cols[k + 2] / 2, ux, uy);
-    net.vals[k] = ux;
-    net.vals[k + 1] = uy;
-    net.vals[k + 2] = -ux;
-    net.vals[k + 3] = -uy;
-  }
-  net.assemble(1e-6);
-}
-
 // A saved handle: its state and build inputs.
 struct saved_spd {
   tdvcg_spd_state st{};
