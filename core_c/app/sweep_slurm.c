@@ -124,7 +124,7 @@ int sweep_slurm_submit(const sweep_task *tasks, int n, const tdv_sweep *sw, cons
     return 1;
   }
   line[strcspn(line, ";")] = '\0'; /* "<job id>;<cluster>" */
-  snprintf(jobid, 64, "%s", line);
+  snprintf(jobid, 64, "%.63s", line);
   snprintf(cmd, sizeof cmd, "%s/job", dir);
   if ((f = fopen(cmd, "w"))) {
     fprintf(f, "%s\n", jobid);

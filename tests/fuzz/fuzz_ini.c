@@ -1,12 +1,12 @@
 /*
  * fuzz_ini.c -- libFuzzer target for the input parsers: the strict INI
  * loader (src/ini.c) with a schema of every key type and with the scene
- * schema of `tdv run`, and kite files as `tdv kite` reads and validates
- * them (src/kite.c).
+ * schema of `tdv run`, kite files as `tdv kite` reads and validates
+ * them (src/kite.c), and sweep files (src/io/sweep.c).
  *
  * Each input, as a NUL-terminated string, is loaded against every schema of
  * the table below, its first line is applied as a --set assignment, and it
- * is parsed as a kite file.
+ * is parsed as a kite file and as a sweep file.
  * Beyond "no crash, no sanitizer report" it checks the loader's contract:
  * the status is TDV_OK or TDV_EPARSE (TDV_ENOMEM tolerated) with a message,
  * recorded lines lie in the text, and an accepted struct written by
@@ -25,6 +25,7 @@
 #include "tdv/tdv_ini.h"
 #include "tdv/tdv_kite.h"
 #include "tdv/tdv_scene.h"
+#include "tdv/tdv_sweep.h"
 
 /* ---- a schema with every key type, flag and kind of section ---- */
 
@@ -190,6 +191,19 @@ static void fuzz_kite(const char *text) {
   check_status(tdv_kite_parse(text, "fuzz", &geo, &k, &err), &err);
 }
 
+/* ---- sweep files: a scene with [sweep] and [slurm] sections ---- */
+
+static void fuzz_sweep(const char *text) {
+  tdv_err err = {0};
+  tdv_sweep *sw = tdv_sweep_parse(text, "fuzz", &err);
+  check_status(sw ? TDV_OK : err.code, &err);
+  for (int i = 0; sw && i < tdv_sweep_runs(sw) && i < 64; i++) {
+    tdv_sweep_run run;
+    if (tdv_sweep_run_at(sw, i, &run, &err) != TDV_OK || (!run.ok && !run.why[0])) abort();
+  }
+  tdv_sweep_free(sw);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
@@ -206,6 +220,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     fuzz_set(&t, text);
   }
   fuzz_kite(text);
+  fuzz_sweep(text);
   free(text);
   return 0;
 }

@@ -6,6 +6,7 @@ set(TDV_FUZZ_CORE_SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/common/ini.c
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/common/status.c
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/io/scene.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/io/sweep.c
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/cases/kite.c
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/cases/expected.c
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/dynamics/t1.c

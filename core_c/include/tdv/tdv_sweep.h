@@ -71,6 +71,11 @@ int tdv_sweep_is_sweep_file(const char *path);
  *  path must outlive the sweep. */
 tdv_sweep *tdv_sweep_load(const char *path, tdv_err *err);
 
+/** The same from the NUL-terminated text of a sweep file; name labels the
+ *  messages and must outlive the sweep.  No TDV_EIO.  Used by the fuzz
+ *  harness. */
+tdv_sweep *tdv_sweep_parse(const char *text, const char *name, tdv_err *err);
+
 /** Free; NULL is a no-op. */
 void tdv_sweep_free(tdv_sweep *sw);
 

@@ -544,8 +544,9 @@ static tdv_status check_origin(const tdv_sim *s, const tdv_checkpoint *c, const 
   size_t saved_len = 0;
   const char *saved = tdv_checkpoint_find(c, "scene", &saved_len);
   if (strcmp(tdv_checkpoint_revision(c), tdv_revision()))
-    return TDV_FAIL(err, TDV_EPARSE, "sim: checkpoint %.200s was written by tdv %.40s, this is %.40s",
-                    path, tdv_checkpoint_revision(c), tdv_revision());
+    return TDV_FAIL(err, TDV_EPARSE,
+                    "sim: checkpoint %.200s was written by tdv %.40s, this is %.40s", path,
+                    tdv_checkpoint_revision(c), tdv_revision());
   if (!saved)
     return TDV_FAIL(err, TDV_EPARSE, "sim: checkpoint %.200s holds no scene", path);
   if (saved_len != len || memcmp(saved, scene, len))

@@ -162,8 +162,9 @@ static tdv_status parse(tdv_checkpoint *c, const char *path, size_t size, size_t
     block *b = &c->blocks[c->n];
     char fmt[32];
     snprintf(fmt, sizeof fmt, "%%%ds %%zu", NAME_MAX_CHARS);
-    if (!next_line(c->text, size, &pos, line, sizeof line) || sscanf(line, fmt, b->name, &b->bytes) != 2 ||
-        b->bytes > body - pos || pos + b->bytes >= body || c->text[pos + b->bytes] != '\n')
+    if (!next_line(c->text, size, &pos, line, sizeof line) ||
+        sscanf(line, fmt, b->name, &b->bytes) != 2 || b->bytes > body - pos ||
+        pos + b->bytes >= body || c->text[pos + b->bytes] != '\n')
       return TDV_FAIL(err, TDV_EPARSE, "checkpoint %.200s: item %zu malformed", path, c->n);
     b->data = c->text + pos;
     pos += b->bytes + 1;

@@ -137,7 +137,8 @@ static int scene_key(const char *key) {
   if (!dot) return 0;
   for (size_t i = 0; i < sc->nkeys; i++)
     if (strlen(sc->keys[i].section) == (size_t)(dot - key) &&
-        !strncmp(sc->keys[i].section, key, (size_t)(dot - key)) && !strcmp(sc->keys[i].name, dot + 1))
+        !strncmp(sc->keys[i].section, key, (size_t)(dot - key)) &&
+        !strcmp(sc->keys[i].name, dot + 1))
       return 1;
   return 0;
 }
@@ -302,18 +303,20 @@ static tdv_status read_zip(tdv_sweep *sw, const char *text, tdv_err *err) {
     const char *comma = memchr(b, ',', (size_t)(e - b)), *kb, *ke;
     const char *stop = comma ? comma : e;
     int found = -1;
-    char why[128];
+    char why[256];
     trim(b, (size_t)(stop - b), &kb, &ke);
     for (int i = 0; i < sw->naxes; i++)
-      if (strlen(sw->axes[i].key) == (size_t)(ke - kb) && !strncmp(sw->axes[i].key, kb, (size_t)(ke - kb)))
+      if (strlen(sw->axes[i].key) == (size_t)(ke - kb) &&
+          !strncmp(sw->axes[i].key, kb, (size_t)(ke - kb)))
         found = i;
     if (found < 0) {
-      snprintf(why, sizeof why, "'%.*s' is not an axis of this sweep", (int)(ke - kb > 60 ? 60 : ke - kb), kb);
+      snprintf(why, sizeof why, "'%.*s' is not an axis of this sweep",
+               (int)(ke - kb > 60 ? 60 : ke - kb), kb);
       return bad(sw, sw->zip_line, "zip", why, err);
     }
     if (sw->axes[found].zipped) return bad(sw, sw->zip_line, "zip", "an axis named twice", err);
     if (len >= 0 && sw->axes[found].n != len) {
-      snprintf(why, sizeof why, "zip axes of different lengths: %s has %d values, %s %d",
+      snprintf(why, sizeof why, "zip axes of different lengths: %.60s has %d values, %.60s %d",
                sw->axes[first].key, len, sw->axes[found].key, sw->axes[found].n);
       return bad(sw, sw->zip_line, "zip", why, err);
     }
@@ -381,14 +384,14 @@ static tdv_status count_points(tdv_sweep *sw, tdv_err *err) {
   return TDV_OK;
 }
 
-tdv_sweep *tdv_sweep_load(const char *path, tdv_err *err) {
+tdv_sweep *tdv_sweep_parse(const char *text, const char *name, tdv_err *err) {
   tdv_sweep *sw = tdvi_calloc(1, sizeof *sw, "sweep", err);
-  char *text = NULL, *copy = NULL, *slurm = NULL;
+  const size_t n = text ? strlen(text) : 0;
+  char *copy = NULL, *slurm = NULL;
   tdv_status st = sw ? TDV_OK : TDV_ENOMEM;
-  if (st == TDV_OK) st = read_text(path, &text, err);
+  if (st == TDV_OK && (!text || !name)) st = TDV_FAIL(err, TDV_EINVAL, "sweep: NULL text or name");
   if (st == TDV_OK) {
-    size_t n = strlen(text);
-    sw->path = path;
+    sw->path = name;
     sw->replicates = 1;
     sw->late = 0.1;
     sw->base = tdv_scene_default();
@@ -406,21 +409,32 @@ tdv_sweep *tdv_sweep_load(const char *path, tdv_err *err) {
   /* [sweep] lines first: a bad axis is named even when the scene part has
      errors of its own further down. */
   if (st == TDV_OK) st = split(sw, copy, slurm, on_sweep_line, err);
-  if (st == TDV_OK) st = tdv_ini_load_string(copy, path, tdv_scene_schema(), &sw->base, NULL, err);
-  if (st == TDV_OK) st = tdv_ini_load_string(slurm, path, &slurm_schema, &sw->slurm, NULL, err);
+  if (st == TDV_OK) st = tdv_ini_load_string(copy, name, tdv_scene_schema(), &sw->base, NULL, err);
+  if (st == TDV_OK) st = tdv_ini_load_string(slurm, name, &slurm_schema, &sw->slurm, NULL, err);
   if (st == TDV_OK) {
-    sw->base.path = path;
+    sw->base.path = name;
     for (int i = 0; st == TDV_OK && i < sw->naxes; i++) st = check_values(sw, &sw->axes[i], err);
   }
   if (st == TDV_OK && sw->zip_line) st = read_zip(sw, text, err);
   if (st == TDV_OK) st = count_points(sw, err);
-  free(text);
   free(copy);
   free(slurm);
   if (st != TDV_OK) {
     tdv_sweep_free(sw);
     return NULL;
   }
+  return sw;
+}
+
+tdv_sweep *tdv_sweep_load(const char *path, tdv_err *err) {
+  char *text = NULL;
+  tdv_sweep *sw = NULL;
+  if (!path) {
+    TDV_FAIL(err, TDV_EINVAL, "sweep: NULL path");
+    return NULL;
+  }
+  if (read_text(path, &text, err) == TDV_OK) sw = tdv_sweep_parse(text, path, err);
+  free(text);
   return sw;
 }
 
