@@ -311,7 +311,7 @@ TEST_CASE("tdv run --stop-after and --resume: byte-identical outputs, whatever t
   check_same_outputs(whole, part);
 }
 
-TEST_CASE("SIGTERM and SIGINT from outside stop a run between steps; it resumes exactly",
+TEST_CASE("SIGTERM and SIGINT from outside stop a run between steps and it resumes exactly",
           "[regress][resume]") {
   // The signal is sent when series.csv has reached k rows, so the stop
   // falls at a step the test does not choose: whichever it is, the files

@@ -51,7 +51,7 @@ void require_slurm() {
 
 } // namespace
 
-TEST_CASE("slurm: the grid sweep gives the local engine's summary.csv; a second one submits "
+TEST_CASE("slurm: the grid sweep gives the local engine's summary.csv and a second one submits "
           "nothing",
           "[regress][slurm]") {
   require_slurm();

@@ -75,7 +75,7 @@ TEST_CASE("sweep: 2 x 2 points x 2 replicates give one summary.csv with 1 and 2 
   CHECK(r.out.find("p3_r1 p3 1 8 0.3 0.1 ok") != std::string::npos);
 }
 
-TEST_CASE("sweep: failed and invalid points are rows with status and message; the others finish",
+TEST_CASE("sweep: failed and invalid points are rows with status and message and the others finish",
           "[regress][sweep]") {
   // Point p1 cannot converge (one Newton solve of a sheared patch does not
   // reach gtol: exit 1 in step 1), p2's dt exceeds its duration (an invalid scene: status 2,
@@ -138,7 +138,7 @@ TEST_CASE("sweep: a killed sweep loses nothing: its stopped runs resume to the s
       CHECK(slurp(part + "/runs/" + run + f) == slurp(whole + "/runs/" + run + f));
 }
 
-TEST_CASE("sweep: bad sweep files and bad usage exit 2; another sweep's folder is refused",
+TEST_CASE("sweep: bad sweep files and bad usage exit 2, and another sweep's folder is refused",
           "[regress][sweep]") {
   const std::string base = tdvt::sweep::base(0.05);
   struct bad_case {

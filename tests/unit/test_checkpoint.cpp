@@ -77,7 +77,7 @@ TEST_CASE("checkpoint: blocks come back bit for bit, in order", "[unit][checkpoi
   tdv_checkpoint_close(nullptr);
 }
 
-TEST_CASE("checkpoint: truncated, corrupted or foreign files are TDV_EPARSE; no file TDV_EIO",
+TEST_CASE("checkpoint: truncated, corrupted or foreign files are TDV_EPARSE, no file TDV_EIO",
           "[unit][checkpoint]") {
   const std::string path = scratch("damaged");
   double v[4] = {1, 2, 3, 4};

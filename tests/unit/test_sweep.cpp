@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -16,10 +17,13 @@ extern "C" {
 
 namespace {
 
-std::string write(const std::string &name, const std::string &text) {
-  std::string path = "/tmp/tdv_test_sweep_" + name;
-  std::ofstream(path) << text;
-  return path;
+// The file's path: kept for the whole test run, as a sweep keeps a pointer
+// to the path it was loaded from (tdv_sweep.h).
+const std::string &write(const std::string &name, const std::string &text) {
+  static std::deque<std::string> kept; // push_back keeps references valid
+  kept.push_back("/tmp/tdv_test_sweep_" + name);
+  std::ofstream(kept.back()) << text;
+  return kept.back();
 }
 
 const std::string kScene =
@@ -43,7 +47,7 @@ tdv_sweep_run run_at(const tdv_sweep *sw, int i) {
 
 } // namespace
 
-TEST_CASE("sweep: the grid in file order, the first axis slowest; names, seeds, values",
+TEST_CASE("sweep: the grid in file order, the first axis slowest, with names, seeds, values",
           "[unit][sweep]") {
   const std::string path =
       write("grid.ini", kScene + "[sweep]\ninitial.shear = 0.1, 0.3  ; two values\n"
@@ -85,7 +89,7 @@ TEST_CASE("sweep: the grid in file order, the first axis slowest; names, seeds, 
   CHECK(tdv_sweep_is_sweep_file("/tmp/tdv_test_sweep_none.ini") == 0);
 }
 
-TEST_CASE("sweep: zip moves axes together at the place of its first axis; names are padded",
+TEST_CASE("sweep: zip moves axes together at the place of its first axis, names padded",
           "[unit][sweep]") {
   const std::string path = write(
       "zip.ini", kScene + "[sweep]\ninitial.rho = 0.5, 0.6, 0.7\ninitial.nx = 8, 10\n"
