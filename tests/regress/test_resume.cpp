@@ -316,10 +316,10 @@ TEST_CASE("SIGTERM and SIGINT from outside stop a run between steps and it resum
   // The signal is sent when series.csv has reached k rows, so the stop
   // falls at a step the test does not choose: whichever it is, the files
   // are whole and the resumed run ends with the uninterrupted bytes.  The
-  // run is long (2000 steps of a 16 x 12 patch, ~1 s) so that the signal
-  // arrives well before its end.
-  const std::string scene = cli_scene("signal", "duration = 10\noutput_every = 20",
-                                      "kind = lattice\nnx = 16\nny = 12\nshear = 0.3");
+  // run is long (1000 steps of a 12 x 10 patch, ~0.3 s) so that the signal
+  // arrives well before its end (at step 60 or 120).
+  const std::string scene = cli_scene("signal", "duration = 5\noutput_every = 20",
+                                      "kind = lattice\nnx = 12\nny = 10\nshear = 0.3");
   const std::string whole = scratch("signal_whole");
   REQUIRE(tdv("run " + scene + " --out " + whole, "signal").status == 0);
   struct stop {
@@ -338,7 +338,7 @@ TEST_CASE("SIGTERM and SIGINT from outside stop a run between steps and it resum
     const std::string status = slurp(part + "/status");
     CHECK(status.rfind("3 stopped by signal " + std::to_string(s.sig), 0) == 0);
     check_whole_rows(part + "/series.csv");
-    CHECK(tdvt::count_lines(part + "/series.csv") < 102); // stopped before the end
+    CHECK(tdvt::count_lines(part + "/series.csv") < 52); // stopped before the end
     REQUIRE(tdv("run --resume " + part, "signal").status == 0);
     check_same_outputs(whole, part);
   }

@@ -114,7 +114,7 @@ TEST_CASE("sweep: a killed sweep loses nothing: its stopped runs resume to the s
   // series.csv has rows); the running children get SIGTERM, stop and
   // checkpoint; the sweep exits 3.  Run again, the sweep resumes them, and
   // every output equals that of a sweep never killed.
-  const std::string file = write_sweep("kill", tdvt::sweep::base(4.0, 12, 10, 50) +
+  const std::string file = write_sweep("kill", tdvt::sweep::base(3.0, 12, 10, 50) +
                                                    "[sweep]\ninitial.shear = 0.1, 0.3\n"
                                                    "replicates = 2\n");
   const std::string whole = dir_of("kill_whole"), part = dir_of("kill_part");
@@ -123,7 +123,7 @@ TEST_CASE("sweep: a killed sweep loses nothing: its stopped runs resume to the s
   REQUIRE(tdv("sweep " + file + " --out " + whole + " --jobs 2", "kill_whole").status == 0);
   const int pid = tdvt::start_tdv({"sweep", file, "--out", part, "--jobs", "2"}, part + "_io");
   REQUIRE(pid > 0);
-  while (tdvt::count_lines(part + "/runs/p0_r0/series.csv") < 4) usleep(1000);
+  while (tdvt::count_lines(part + "/runs/p0_r0/series.csv") < 3) usleep(1000);
   REQUIRE(kill(pid, SIGTERM) == 0);
   CHECK(tdvt::wait_exit(pid) == 3);
   const std::string status = slurp(part + "/runs/p0_r0/status");
