@@ -268,17 +268,23 @@ static int self_path(char *exe, size_t cap) {
   return 1;
 }
 
-/* The engine on the planned tasks: 0 done, 1 stopped early (signal), 3
- * submitted without waiting, or an exit code >= 1 on failure (as 10 + code). */
-static int execute(const sweep_args *a, const tdv_sweep *sw, const sweep_task *tasks, int n,
-                   const char *exe, int tty) {
+/* What the engine made of the planned tasks. */
+typedef enum outcome {
+  DONE,          /* every task ran (each run's status says how) */
+  STOPPED,       /* a signal ended the sweep, or the wait, early */
+  SUBMITTED,     /* --no-wait: the job is queued */
+  ENGINE_FAILED  /* sbatch refused the job (said on stderr) */
+} outcome;
+
+static outcome execute(const sweep_args *a, const tdv_sweep *sw, const sweep_task *tasks, int n,
+                       const char *exe, int tty) {
   char jobid[64];
-  if (n == 0) return 0;
-  if (!a->slurm) return sweep_local_run(tasks, n, a->jobs, exe, tty);
-  if (sweep_slurm_submit(tasks, n, sw, a->out, exe, jobid)) return 10 + TDV_EXIT_FAILED;
+  if (n == 0) return DONE;
+  if (!a->slurm) return sweep_local_run(tasks, n, a->jobs, exe, tty) ? STOPPED : DONE;
+  if (sweep_slurm_submit(tasks, n, sw, a->out, exe, jobid)) return ENGINE_FAILED;
   fprintf(stderr, "tdv sweep: submitted %d runs as Slurm job %s\n", n, jobid);
-  if (a->no_wait) return 3;
-  return sweep_slurm_wait(jobid, tty);
+  if (a->no_wait) return SUBMITTED;
+  return sweep_slurm_wait(jobid, tty) ? STOPPED : DONE;
 }
 
 int tdv_cmd_sweep(int argc, char **argv) {
@@ -287,8 +293,9 @@ int tdv_cmd_sweep(int argc, char **argv) {
   tdv_err err = {0};
   sweep_task *tasks;
   char exe[SWEEP_PATH_MAX], runs[SWEEP_PATH_MAX + 8], jobid[64];
-  int rc = parse_args(argc, argv, &a), n = 0, failed, unfinished, outcome, total;
+  int rc = parse_args(argc, argv, &a), n = 0, failed = 0, unfinished = 0, total;
   int tty = isatty(STDERR_FILENO);
+  outcome out = DONE;
   if (rc) return rc;
   if (!(sw = tdv_sweep_load(a.file, &err))) {
     tdv_app_report("sweep", err.code, &err);
@@ -302,29 +309,28 @@ int tdv_cmd_sweep(int argc, char **argv) {
     return TDV_EXIT_FAILED;
   }
   tdv_app_catch_stop();
-  outcome = 0;
   /* A job of an earlier invocation still queued: wait for it first. */
   if (a.slurm && sweep_slurm_pending(a.out, jobid)) {
     fprintf(stderr, "tdv sweep: Slurm job %s of %s is still queued\n", jobid, a.out);
-    outcome = a.no_wait ? 3 : sweep_slurm_wait(jobid, tty);
+    out = a.no_wait ? SUBMITTED : sweep_slurm_wait(jobid, tty) ? STOPPED : DONE;
   }
-  if (outcome == 0) rc = plan(sw, a.out, tasks, &n);
-  if (outcome == 0 && rc == 0) {
+  if (out == DONE) rc = plan(sw, a.out, tasks, &n);
+  if (out == DONE && rc == 0) {
     int resumed = 0;
     for (int i = 0; i < n; i++) resumed += tasks[i].resume;
     fprintf(stderr, "tdv sweep: %d of %d runs to do (%d resumed)\n", n, tdv_sweep_runs(sw),
             resumed);
-    outcome = execute(&a, sw, tasks, n, exe, tty);
+    out = execute(&a, sw, tasks, n, exe, tty);
   }
   free(tasks);
-  if (rc == 0 && outcome < 10) rc = write_summary(sw, a.out, &failed, &unfinished);
+  if (rc == 0 && out != ENGINE_FAILED) rc = write_summary(sw, a.out, &failed, &unfinished);
   total = tdv_sweep_runs(sw);
   tdv_sweep_free(sw);
   if (rc) return rc;
-  if (outcome >= 10) return outcome - 10;
-  if (outcome == 3) return TDV_EXIT_OK; /* --no-wait: submitted */
+  if (out == ENGINE_FAILED) return TDV_EXIT_FAILED;
+  if (out == SUBMITTED) return TDV_EXIT_OK;
   fprintf(stderr, "tdv sweep: %d runs, %d failed, %d unfinished; wrote %s/summary.csv\n",
           total, failed, unfinished, a.out);
   if (failed) return TDV_EXIT_FAILED;
-  return unfinished || outcome ? TDV_EXIT_STOPPED : TDV_EXIT_OK;
+  return unfinished || out == STOPPED ? TDV_EXIT_STOPPED : TDV_EXIT_OK;
 }
