@@ -8,7 +8,9 @@
 #   slurm    tdv sweep --engine slurm (the cluster of scripts/slurm-start:
 #            one node of this machine's cores)
 # overhead local = (jobs 1 - direct) / 8; overhead slurm = (slurm - jobs 2)
-# / 8 x 2 (the same two runs at once), both per run.  Usage:
+# / 8 x 2 (the same two runs at once), both per run.  Each time is the
+# least of 3 repeats (other work on the machine only adds time); the load
+# average before is printed with the table.  Usage:
 #   bench/sweep.sh [TDV] [WORKDIR]   (default build/release/tdv, /tmp/tdv_bench_sweep)
 # Prints a Markdown table; writes nothing into the repository.
 set -euo pipefail
@@ -22,6 +24,27 @@ sinfo -h >/dev/null 2>&1 || slurm=0
 
 now() { date +%s.%N; }
 seconds() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", b - a }'; }
+least() { awk -v a="$1" -v b="$2" 'BEGIN { print (a < b ? a : b) }'; }
+
+# Seconds of the least of 3 runs of a command, each in a fresh output folder
+# (the folder named by $out, removed before each run).
+best_of_3() {
+  local best=1e9 t0 t1
+  for _ in 1 2 3; do
+    rm -rf "$out"
+    t0=$(now)
+    "$@" >/dev/null 2>&1
+    t1=$(now)
+    best=$(least "$best" "$(seconds "$t0" "$t1")")
+  done
+  echo "$best"
+}
+
+direct_runs() { # the runs' own scenes, one after the other
+  for d in "$work/$name.ref"/runs/*; do
+    "$tdv" run "$d/scene.ini" --out "$out/$(basename "$d")"
+  done
+}
 
 sweep_file() { # name nx ny duration
   cat >"$work/$1.ini" <<INI
@@ -41,6 +64,8 @@ replicates = 2
 INI
 }
 
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg), $(nproc) cores"
+echo
 echo "| runs of | run (s) | direct (s) | jobs 1 (s) | jobs 2 (s) | speed-up | local overhead / run (ms) | slurm (s) | slurm overhead / run (ms) |"
 echo "|---|---|---|---|---|---|---|---|---|"
 for case in "tiny 8 6 0.25" "small 16 12 1" "default 40 26 0.5"; do
@@ -48,25 +73,16 @@ for case in "tiny 8 6 0.25" "small 16 12 1" "default 40 26 0.5"; do
   name=$1
   sweep_file "$name" "$2" "$3" "$4"
   file="$work/$name.ini"
-  # direct: the runs' own scenes, one after the other
   "$tdv" sweep "$file" --out "$work/$name.ref" --jobs 1 >/dev/null 2>&1
-  t0=$(now)
-  for d in "$work/$name.ref"/runs/*; do
-    "$tdv" run "$d/scene.ini" --out "$work/$name.direct/$(basename "$d")" >/dev/null 2>&1
-  done
-  t1=$(now)
-  "$tdv" sweep "$file" --out "$work/$name.j1" --jobs 1 >/dev/null 2>&1
-  t2=$(now)
-  "$tdv" sweep "$file" --out "$work/$name.j2" --jobs 2 >/dev/null 2>&1
-  t3=$(now)
-  direct=$(seconds "$t0" "$t1")
-  j1=$(seconds "$t1" "$t2")
-  j2=$(seconds "$t2" "$t3")
+  out=$work/$name.direct
+  direct=$(best_of_3 direct_runs)
+  out=$work/$name.j1
+  j1=$(best_of_3 "$tdv" sweep "$file" --out "$out" --jobs 1)
+  out=$work/$name.j2
+  j2=$(best_of_3 "$tdv" sweep "$file" --out "$out" --jobs 2)
   if [ "$slurm" = 1 ]; then
-    t4=$(now)
-    "$tdv" sweep "$file" --out "$work/$name.slurm" --engine slurm >/dev/null 2>&1
-    t5=$(now)
-    sl=$(seconds "$t4" "$t5")
+    out=$work/$name.slurm
+    sl=$(best_of_3 "$tdv" sweep "$file" --out "$out" --engine slurm)
     slo=$(awk -v s="$sl" -v j="$j2" 'BEGIN { printf "%.0f", (s - j) / 8 * 2 * 1000 }')
   else
     sl="(no Slurm)"

@@ -18,8 +18,10 @@
 #include "app.h"
 #include "sweep_engine.h"
 
-/* How often the engine looks for finished children and for a stop. */
-#define POLL_NS 20000000L
+/* How often the engine looks for finished children and for a stop: the
+ * next run starts half of it late on average, so it is short; 200
+ * wake-ups a second cost no measurable time. */
+#define POLL_NS 5000000L
 
 /* Start task t as a child of exe, its output in DIR/run.log (appended: a
  * resumed run adds to the log of its first part).  -1 on failure. */
