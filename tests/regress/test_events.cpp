@@ -19,6 +19,7 @@ extern "C" {
 #include "tdv/tdv_voronoi.h"
 }
 #include "mesh_fixtures.h"
+#include "owners.h"
 #include "program.h"
 
 namespace {
@@ -145,8 +146,9 @@ TEST_CASE("events.csv: the handover columns are tdv kite's closed forms", "[regr
   tdv_err err{};
   tdvt::mesh_ptr m = tdvt::build(t, &err);
   REQUIRE(m);
-  tdv_fields *f = tdv_fields_alloc(2 * m->ne, &err);
-  REQUIRE(f);
+  tdvt::fields_ptr owner(tdv_fields_alloc(2 * m->ne, &err));
+  REQUIRE(owner);
+  tdv_fields *f = owner.get();
   tdv_fields_set_geometric(f, m.get());
   for (tdv_idx h = 0; h < f->nhe; h++) f->Tp[h] = 0.05 * ((h / 2) % 4);
   std::vector<double> cc(2 * m->nf);
@@ -205,5 +207,4 @@ TEST_CASE("events.csv: the handover columns are tdv kite's closed forms", "[regr
     CHECK(ev.at("alpha_largest")[0] == 1);
     CHECK(ev.at("alpha_prime_largest")[0] == 1);
   }
-  tdv_fields_free(f);
 }

@@ -23,6 +23,7 @@ extern "C" {
 #include "tdv/tdv_sim.h"
 }
 #include "mesh_fixtures.h"
+#include "owners.h"
 #include "program.h"
 
 namespace {
@@ -42,10 +43,7 @@ std::string write_file(const std::string &name, const std::string &text) {
   return path;
 }
 
-struct sim_free {
-  void operator()(tdv_sim *s) const { tdv_sim_free(s); }
-};
-using sim_ptr = std::unique_ptr<tdv_sim, sim_free>;
+using tdvt::sim_ptr;
 
 // The rows a run measures every `every` steps (and at step 0), as text.
 struct recorder {
@@ -95,17 +93,10 @@ tdv_spd_state solver_state(const std::string &path) {
 }
 
 tdv_scene library_scene() {
-  tdv_scene sc = tdv_scene_default();
-  sc.seed = 7;
-  sc.nx = 12;
-  sc.ny = 10;
-  sc.shear = 0.3;
+  tdv_scene sc = tdvt::patch_scene(TDV_INITIAL_LATTICE, 12, 10, 0.3, 7);
   sc.duration = 0.5; // 100 steps
   sc.output_every = 5;
-  sc.pictures = 0;
   sc.events = 1;
-  tdv_err err{};
-  REQUIRE(tdv_scene_finish(&sc, &err) == TDV_OK);
   return sc;
 }
 

@@ -16,6 +16,7 @@ extern "C" {
 #include "tdv/tdv_flatten.h"
 #include "tdv/tdv_mesh.h"
 #include "tdv/tdv_sim.h"
+#include "tdv/tdv_sweep.h"
 }
 
 namespace tdvt {
@@ -39,6 +40,11 @@ struct sim_free {
   void operator()(tdv_sim *s) const { tdv_sim_free(s); }
 };
 using sim_ptr = std::unique_ptr<tdv_sim, sim_free>;
+
+struct sweep_free {
+  void operator()(tdv_sweep *s) const { tdv_sweep_free(s); }
+};
+using sweep_ptr = std::unique_ptr<tdv_sweep, sweep_free>;
 
 struct rng_free {
   void operator()(gsl_rng *r) const { gsl_rng_free(r); }

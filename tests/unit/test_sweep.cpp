@@ -14,6 +14,7 @@
 extern "C" {
 #include "tdv/tdv_sweep.h"
 }
+#include "owners.h"
 
 namespace {
 
@@ -29,10 +30,7 @@ const std::string &write(const std::string &name, const std::string &text) {
 const std::string kScene =
     "[run]\nseed = 10\nduration = 0.5\n[initial]\nnx = 8\nny = 6\n[output]\npictures = 0\n";
 
-struct sweep_free {
-  void operator()(tdv_sweep *s) const { tdv_sweep_free(s); }
-};
-using sweep_ptr = std::unique_ptr<tdv_sweep, sweep_free>;
+using tdvt::sweep_ptr;
 
 sweep_ptr load(const std::string &path, tdv_err *err) {
   return sweep_ptr(tdv_sweep_load(path.c_str(), err));

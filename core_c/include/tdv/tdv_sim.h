@@ -11,7 +11,10 @@
  * step is measured or written.  A failed step restores the state before it,
  * which the caller may then measure and write (the `tdv run` program does,
  * as its last good state).  tdv_sim_alloc allocates every workspace of the
- * core: steps and measurements allocate nothing in the core.  The bridge's
+ * core: steps and measurements allocate nothing in the core (but the T1
+ * event log, which grows when a stage flips more edges than the mesh has);
+ * tdv_sim_checkpoint and tdv_sim_resume allocate what they read and write.
+ * The bridge's
  * multigrid solver, which the flattening reaches through the geometry
  * table, allocates its handle at the first step and its hierarchy when it
  * builds one (tdvcg.h).  Not thread-safe; no printing.

@@ -121,7 +121,7 @@ static tdv_status before_flip(tdv_events *ev, const tdv_mesh *m, const tdv_field
   tdv_status st;
   if (ev->n == ev->cap) { /* a stage with more flips than any before */
     tdv_idx cap = 2 * ev->cap;
-    tdv_event *grown = realloc(ev->list, (size_t)cap * sizeof *grown);
+    tdv_event *grown = tdvi_alloc_fault() ? NULL : realloc(ev->list, (size_t)cap * sizeof *grown);
     if (!grown) return TDV_FAIL(err, TDV_ENOMEM, "events: log of %d flips", (int)cap);
     ev->list = grown;
     ev->cap = cap;

@@ -490,7 +490,7 @@ tdv_status tdv_sim_update_cells(tdv_sim *s, tdv_err *err) {
 /* The resolved scene as text (tdv_scene_write), the checkpoint's first
    block: a resumed run must have been given the scene it stopped with. */
 static tdv_status scene_text(const tdv_scene *sc, char **text, size_t *len, tdv_err *err) {
-  FILE *fp = open_memstream(text, len);
+  FILE *fp = tdvi_alloc_fault() ? NULL : open_memstream(text, len);
   tdv_status st;
   if (!fp) return TDV_FAIL(err, TDV_ENOMEM, "sim: no memory for the scene text");
   st = tdv_scene_write(fp, sc, err);

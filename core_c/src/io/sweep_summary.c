@@ -79,7 +79,9 @@ static tdv_status read_series(const char *path, double **rows, size_t *n, tdv_er
   while (st == TDV_OK && fgets(line, sizeof line, f)) {
     lineno++;
     if (*n == cap) {
-      double *grown = realloc(*rows, (cap = cap ? 2 * cap : 64) * C_COUNT * sizeof **rows);
+      double *grown = tdvi_alloc_fault()
+                          ? NULL
+                          : realloc(*rows, (cap = cap ? 2 * cap : 64) * C_COUNT * sizeof **rows);
       if (!grown) {
         st = TDV_FAIL(err, TDV_ENOMEM, "sweep: rows of %s", path);
         break;
