@@ -99,10 +99,13 @@ TEST_CASE("events.csv: one row per flip, t1_total rows, each the kite of its fli
     both_largest += ev.at("alpha_largest")[i] == 1 && ev.at("alpha_prime_largest")[i] == 1;
   }
   CHECK(both_largest > 0);
-  // qmin of a face is empty until it has flipped once; then it is at most
-  // its q right after its previous flip (the minimum starts there) and at
-  // least 0.  Faces keep their ids across flips, so the previous flip of
-  // face f is the last earlier row naming f.
+  // qmin of a face is empty until a flip has recreated it; then it is at
+  // most its q right after its previous flip (its T1 cycle starts at the
+  // end of that step, tdv_cycles.h, with this q up to the round-off of the
+  // step's gauge: 1e-12) and at least 0.  Faces keep their ids across
+  // flips, so the previous flip of face f is the last earlier row naming
+  // f.  (A face flipped and flipped back within one step is not recreated:
+  // then qmin may be empty though an earlier row names it.)
   long followed = 0;
   for (size_t i = 0; i < n; i++)
     for (int side = 0; side < 2; side++) {
@@ -114,9 +117,9 @@ TEST_CASE("events.csv: one row per flip, t1_total rows, each the kite of its fli
         if (ev.at("face1")[j] == f) after = ev.at("q_cdb")[j];
       }
       INFO("row " << i << " face " << f);
-      CHECK(std::isnan(qmin) == std::isnan(after));
-      if (!std::isnan(after)) {
-        CHECK(qmin <= after);
+      if (std::isnan(after)) CHECK(std::isnan(qmin));
+      if (!std::isnan(qmin)) {
+        CHECK(qmin <= after + 1e-12);
         CHECK(qmin >= 0);
         followed++;
       }

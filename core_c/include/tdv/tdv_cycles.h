@@ -19,6 +19,7 @@
 #ifndef TDV_CYCLES_H
 #define TDV_CYCLES_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "tdv_mesh.h"
@@ -44,5 +45,19 @@ tdv_status tdv_cycles_step(tdv_cycles *c, const tdv_mesh *before, const tdv_mesh
 
 /** Cycles completed so far, and the mean of their minima (0 when none). */
 void tdv_cycles_result(const tdv_cycles *c, int64_t *completed, double *mean_min);
+
+/** The minimum so far of face f's open cycle, or -1 when f has none (the
+ *  T1 event log reports it when f flips, tdv_events.h).  f in [0, nf). */
+double tdv_cycles_open_min(const tdv_cycles *c, tdv_idx f);
+
+/** What later steps depend on, as memory a checkpoint saves and restores:
+ *  the open minima low[nf] (-1: no open cycle) and the totals of the
+ *  closed cycles (one tdv_cycles_totals). */
+typedef struct tdv_cycles_totals {
+  int64_t closed; /* completed cycles */
+  double sum;     /* sum of their minima, in order of completion */
+} tdv_cycles_totals;
+double *tdv_cycles_minima(tdv_cycles *c, size_t *count);
+tdv_cycles_totals *tdv_cycles_totals_of(tdv_cycles *c);
 
 #endif /* TDV_CYCLES_H */

@@ -12,10 +12,11 @@
  * Angles in radians, positions and tensions in tension space.
  *
  * The minimum of q after T1s (PAPER: sec:mean_field, the estimate of q0):
- * from its flip on, a face's q is followed at the end of every step; when
- * the face flips again its record gives the smallest q it reached since
- * the flip before (qmin_abc, qmin_bad; none when the face had not flipped
- * since t = 0).  That minimum is state of the run (a checkpoint keeps it).
+ * when a face flips, its record gives the smallest q the face reached in
+ * its open T1 cycle (tdv_cycles.h: since the step whose flips last
+ * recreated it, at the ends of steps; after a flip earlier in the same T1
+ * stage, its q after that flip): qmin_abc, qmin_bad, none for a face no
+ * flip has recreated since t = 0.
  * Observes the T1 stage (tdv_t1_observer); computes, does not decide.
  */
 #ifndef TDV_EVENTS_H
@@ -24,6 +25,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "tdv_cycles.h"
 #include "tdv_t1.h"
 
 /** One flip; the columns of events.csv in this order. */
@@ -38,8 +40,8 @@ typedef struct tdv_event {
   int alpha_largest;           /* 1: alpha >= the other two angles of abc */
   int alpha_prime_largest;     /* 1: alpha' >= the other two of bad */
   double q_abc, psi_abc, q_bad, psi_bad; /* LTC of the faces before */
-  double qmin_abc, qmin_bad;   /* least q of each face since its previous
-                                  flip; -1: none (written as an empty field) */
+  double qmin_abc, qmin_bad;   /* least q of each face in its open T1 cycle;
+                                  -1: none (written as an empty field) */
   double q_dca, psi_dca, q_cdb, psi_cdb; /* LTC of the new faces after */
   double angle;                /* orientation of c - d in [0, pi) */
   double Ta_before, Tp_before; /* active and passive tension of a-b (mean
@@ -50,11 +52,12 @@ typedef struct tdv_event {
 /** The events of one T1 stage. */
 typedef struct tdv_events tdv_events;
 
-/** A log for meshes of nf faces and stages of up to cap flips before it
- *  grows (it doubles when a stage flips more); geo (kept by pointer)
- *  decides the LTCs' degeneracy.  NULL on failure (TDV_EINVAL for cap or
- *  nf < 1, TDV_ENOMEM). */
-tdv_events *tdv_events_alloc(tdv_idx cap, tdv_idx nf, const tdv_geom *geo, tdv_err *err);
+/** A log for stages of up to cap flips before it grows (it doubles when a
+ *  stage flips more); geo decides the LTCs' degeneracy, cycles (the run's
+ *  T1 cycles, or NULL: no minima) gives qmin; both kept by pointer.  NULL
+ *  on failure (TDV_EINVAL for cap < 1 or NULL geo, TDV_ENOMEM). */
+tdv_events *tdv_events_alloc(tdv_idx cap, const tdv_cycles *cycles, const tdv_geom *geo,
+                             tdv_err *err);
 
 /** Free; NULL is a no-op. */
 void tdv_events_free(tdv_events *ev);
@@ -68,17 +71,6 @@ void tdv_events_start(tdv_events *ev, int64_t step, double t);
  *  grow. */
 tdv_status tdv_events_observe(void *ctx, const tdv_mesh *m, const tdv_fields *f, tdv_idx e,
                               int before, tdv_err *err);
-
-/** After a good step: the faces flipped in it start their minimum of q
- *  from their state after the flip, and every face followed takes its q
- *  at the end of the step into its minimum.  A failed step is not passed
- *  here, so it leaves the minima as they were.  Errors: TDV_EDEGEN from
- *  the LTC of a flat face (naming it).  O(faces followed). */
-tdv_status tdv_events_step_done(tdv_events *ev, const tdv_mesh *m, tdv_err *err);
-
-/** The state the log keeps across steps, the minima of q [nf] (-1: face
- *  not followed), to save and restore with a run. */
-double *tdv_events_state(tdv_events *ev, size_t *count);
 
 /** The events since tdv_events_start, in flip order; *n their count. */
 const tdv_event *tdv_events_list(const tdv_events *ev, tdv_idx *n);

@@ -19,8 +19,7 @@ struct tdv_cycles {
   tdv_idx nf;
   tdv_ltc *ltc;   /* [nf] LTC of the faces at the end of the step */
   double *low;    /* [nf] minimum q of the open cycle, or NO_CYCLE */
-  int64_t closed; /* completed cycles */
-  double sum;     /* sum of their minima, in order of completion */
+  tdv_cycles_totals totals;
 };
 
 tdv_cycles *tdv_cycles_alloc(tdv_idx nf, tdv_err *err) {
@@ -83,8 +82,8 @@ tdv_status tdv_cycles_step(tdv_cycles *c, const tdv_mesh *before, const tdv_mesh
     const double q = c->ltc[f].q;
     if (recreated(before, after, f)) {
       if (c->low[f] != NO_CYCLE) {
-        c->sum += c->low[f];
-        c->closed++;
+        c->totals.sum += c->low[f];
+        c->totals.closed++;
       }
       c->low[f] = q;
     } else if (c->low[f] != NO_CYCLE && q < c->low[f]) {
@@ -95,6 +94,15 @@ tdv_status tdv_cycles_step(tdv_cycles *c, const tdv_mesh *before, const tdv_mesh
 }
 
 void tdv_cycles_result(const tdv_cycles *c, int64_t *completed, double *mean_min) {
-  *completed = c->closed;
-  *mean_min = c->closed > 0 ? c->sum / (double)c->closed : 0.0;
+  *completed = c->totals.closed;
+  *mean_min = c->totals.closed > 0 ? c->totals.sum / (double)c->totals.closed : 0.0;
 }
+
+double tdv_cycles_open_min(const tdv_cycles *c, tdv_idx f) { return c->low[f]; }
+
+double *tdv_cycles_minima(tdv_cycles *c, size_t *count) {
+  *count = (size_t)c->nf;
+  return c->low;
+}
+
+tdv_cycles_totals *tdv_cycles_totals_of(tdv_cycles *c) { return &c->totals; }

@@ -21,53 +21,43 @@ struct tdv_events {
   double t;
   tdv_event *list;
   tdv_idx n, cap;
-  tdv_idx nf;
-  double *qmin; /* [nf] least q since the face's last flip; -1: not followed */
+  const tdv_cycles *cycles; /* or NULL */
 };
 
-tdv_events *tdv_events_alloc(tdv_idx cap, tdv_idx nf, const tdv_geom *geo, tdv_err *err) {
+tdv_events *tdv_events_alloc(tdv_idx cap, const tdv_cycles *cycles, const tdv_geom *geo,
+                             tdv_err *err) {
   tdv_events *ev;
-  if (cap < 1 || nf < 1 || !geo) {
-    TDV_FAIL(err, TDV_EINVAL, "events: capacity %d, %d faces or NULL geometry", (int)cap,
-             (int)nf);
+  if (cap < 1 || !geo) {
+    TDV_FAIL(err, TDV_EINVAL, "events: capacity %d or NULL geometry", (int)cap);
     return NULL;
   }
   if (!(ev = tdvi_calloc(1, sizeof *ev, "event log", err))) return NULL;
-  ev->list = tdvi_calloc((size_t)cap, sizeof *ev->list, "event log", err);
-  ev->qmin = tdvi_calloc((size_t)nf, sizeof *ev->qmin, "event log minima", err);
-  if (!ev->list || !ev->qmin) {
-    tdv_events_free(ev);
+  if (!(ev->list = tdvi_calloc((size_t)cap, sizeof *ev->list, "event log", err))) {
+    free(ev);
     return NULL;
   }
-  for (tdv_idx f = 0; f < nf; f++) ev->qmin[f] = -1;
   ev->geo = geo;
   ev->cap = cap;
-  ev->nf = nf;
+  ev->cycles = cycles;
   return ev;
 }
 
 void tdv_events_free(tdv_events *ev) {
   if (!ev) return;
   free(ev->list);
-  free(ev->qmin);
   free(ev);
 }
 
-double *tdv_events_state(tdv_events *ev, size_t *count) {
-  *count = (size_t)ev->nf;
-  return ev->qmin;
-}
-
-/* The least q of face f since its last flip: from a flip earlier in this
-   stage (its state after that flip; the minima take the stage's flips only
-   when the step is done), else the minimum followed so far. */
+/* The least q of face f in its open T1 cycle: after a flip earlier in this
+   stage, its q after that flip (the cycles take a step's flips at its
+   end); else the cycle's minimum so far (-1: none). */
 static double qmin_of(const tdv_events *ev, tdv_idx f) {
   for (tdv_idx i = ev->n; i-- > 0;) {
     const tdv_event *r = &ev->list[i];
     if (r->face0 == f) return r->q_dca;
     if (r->face1 == f) return r->q_cdb;
   }
-  return ev->qmin[f];
+  return ev->cycles ? tdv_cycles_open_min(ev->cycles, f) : -1;
 }
 
 void tdv_events_start(tdv_events *ev, int64_t step, double t) {
@@ -182,34 +172,6 @@ tdv_status tdv_events_observe(void *ctx, const tdv_mesh *m, const tdv_fields *f,
   tdv_events *ev = ctx;
   if (!ev || !m || !f) return TDV_FAIL(err, TDV_EINVAL, "events: NULL log, mesh or fields");
   return before ? before_flip(ev, m, f, e, err) : after_flip(ev, m, f, e, err);
-}
-
-/* LTC q of face f of m. */
-static tdv_status face_q(const tdv_events *ev, const tdv_mesh *m, tdv_idx f, double *q,
-                         tdv_err *err) {
-  const tdv_idx h = m->face_he[f];
-  double a[2], b[2], c[2], psi;
-  point(m, m->he_orig[h], a);
-  point(m, m->he_orig[m->he_next[h]], b);
-  point(m, m->he_orig[m->he_prev[h]], c);
-  return shape(ev, a, b, c, q, &psi, err);
-}
-
-tdv_status tdv_events_step_done(tdv_events *ev, const tdv_mesh *m, tdv_err *err) {
-  if (!ev || !m || m->nf != ev->nf)
-    return TDV_FAIL(err, TDV_EINVAL, "events: NULL log or mesh of another size");
-  for (tdv_idx i = 0; i < ev->n; i++) {
-    ev->qmin[ev->list[i].face0] = ev->list[i].q_dca;
-    ev->qmin[ev->list[i].face1] = ev->list[i].q_cdb;
-  }
-  for (tdv_idx f = 0; f < m->nf; f++) {
-    double q;
-    tdv_status st;
-    if (ev->qmin[f] < 0) continue;
-    if ((st = face_q(ev, m, f, &q, err)) != TDV_OK) return st;
-    if (q < ev->qmin[f]) ev->qmin[f] = q;
-  }
-  return TDV_OK;
 }
 
 /* x with %.17g, or nothing for a negative ("none"). */

@@ -104,11 +104,15 @@ static tdv_status state_items(tdv_sim *s, tdv_checkpoint_item *it, size_t *n, td
   STATE("flatten.solver", (unsigned char *)solver, solver_bytes);
   STATE("measure.reference", tdv_measure_reference_of(s->measure), 1);
   STATE("rng", (unsigned char *)gsl_rng_state(s->rng), gsl_rng_size(s->rng));
-  if (s->events) {
-    size_t nq;
-    double *qmin = tdv_events_state(s->events, &nq);
-    STATE("events.qmin", qmin, nq);
+  {
+    size_t nlow;
+    double *low = tdv_cycles_minima(s->cycles, &nlow);
+    STATE("cycles.minima", low, nlow);
+    STATE("cycles.totals", tdv_cycles_totals_of(s->cycles), 1);
   }
+  STATE("t1_axes.since_row", &s->t1_axes, 1);
+  STATE("t1_axes.cos_sum", &s->t1_cos_sum, 1);
+  STATE("t1_axes.sin_sum", &s->t1_sin_sum, 1);
 #undef STATE
   *n = k;
   return TDV_OK;
@@ -217,7 +221,7 @@ static tdv_status alloc_workspaces(tdv_sim *s, tdv_err *err) {
       !s->last_flip || !s->cc || !s->flipped)
     return TDV_ENOMEM;
   if (s->scene.events) {
-    if (!(s->events = tdv_events_alloc(m->ne, m->nf, s->geo, err))) return TDV_ENOMEM;
+    if (!(s->events = tdv_events_alloc(m->ne, s->cycles, s->geo, err))) return TDV_ENOMEM;
     s->t1.observe_ctx = s->events;
   }
   for (e = 0; e < m->ne; e++) s->last_flip[e] = INT64_MIN;
@@ -399,9 +403,6 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
   st = tdv_cycles_step(s->cycles, s->backup, s->mesh, s->geo, err);
   if (st != TDV_OK) return stage_failed(s, "cycles", st, err);
   if (s->scene.ring == TDV_RING_DYNAMIC) tdv_tension_ring(s->mesh, s->ring);
-  /* The T1 log follows q of the faces flipped since t = 0 (tdv_events.h). */
-  if (s->events && (st = tdv_events_step_done(s->events, s->mesh, err)) != TDV_OK)
-    return stage_failed(s, "events", st, err);
 
   enter_stage(s, TDV_STAGE_DONE);
   s->step++;
