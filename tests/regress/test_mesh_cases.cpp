@@ -199,7 +199,7 @@ TEST_CASE("tdv case: a table, exit 1 when a case differs, 2 for bad input", "[re
   CHECK(res.status == 2);
 }
 
-TEST_CASE("case.ini takes the scene's T1 keys and ranges; a run's scene.ini serves as one",
+TEST_CASE("case.ini takes the scene's T1 keys and ranges, and a run's scene.ini serves as one",
           "[regress][mesh_case]") {
   // The square kite is co-circular (l = 0): it flips only under a
   // threshold >= 0, here 0.06, given directly or in a whole scene.

@@ -113,7 +113,7 @@ TEST_CASE("with threshold 0 no interior edge violates Delaunay after any T1 stag
   }
 }
 
-TEST_CASE("the static boundary ring keeps its t = 0 faces; the dynamic one follows the topology",
+TEST_CASE("the static boundary ring keeps its t = 0 faces, the dynamic one follows the topology",
           "[regress][run]") {
   // [passive] ring = static fixes the homeostatic faces at t = 0 by face id
   // (face ids survive flips; reference §6.3); dynamic recomputes "faces
@@ -143,7 +143,7 @@ TEST_CASE("the static boundary ring keeps its t = 0 faces; the dynamic one follo
   }
 }
 
-TEST_CASE("[passive] ring_rate is rate unless given; the new [flatten] keys default to the "
+TEST_CASE("passive ring_rate is the passive rate unless given, the new flatten keys default to the "
           "reference", "[regress][run]") {
   tdv_scene sc = tdv_scene_default();
   sc.seed = 1;

@@ -170,7 +170,7 @@ TEST_CASE("flatten defaults and option checks", "[unit][flatten]") {
   tdv_flatten_ws_free(nullptr);
 }
 
-TEST_CASE("targets: the mean of the two half-edges; a boundary edge's as boundary_target says",
+TEST_CASE("targets: the mean of the two half-edges, a boundary edge's as boundary_target says",
           "[unit][flatten]") {
   tdvt::mesh_ptr m = tdvt::build(tdvt::lattice(4, 3, 1.0));
   REQUIRE(m);

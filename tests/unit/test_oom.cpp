@@ -104,7 +104,7 @@ TEST_CASE("every allocation failure is TDV_ENOMEM and leaks nothing", "[unit][oo
   }
 }
 
-TEST_CASE("oom: a T1 stage without a workspace allocates one; with one it allocates nothing",
+TEST_CASE("oom: a T1 stage without a workspace allocates one, with one it allocates nothing",
           "[unit][oom]") {
   // A lattice with one edge flipped to the long diagonal of its rhombus
   // (opposite angles 120 + 120 > 180 degrees): the stage flips it back, and

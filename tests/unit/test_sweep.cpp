@@ -110,7 +110,7 @@ TEST_CASE("sweep: zip moves axes together at the place of its first axis, names 
   CHECK(r.scene.shear == 0.3);
 }
 
-TEST_CASE("sweep: the [slurm] section and its defaults", "[unit][sweep]") {
+TEST_CASE("sweep: the slurm section and its defaults", "[unit][sweep]") {
   tdv_err err{};
   sweep_ptr sw = load(write("noslurm.ini", kScene + "[sweep]\nreplicates = 3\n"), &err);
   REQUIRE(sw);
