@@ -1,7 +1,8 @@
 /*
- * filter.hpp -- semi-static floating-point filters for orient2d and incircle:
- * the double evaluation of the determinant together with an a-priori bound
- * on its rounding error, derived below.  When |det| exceeds the bound the
+ * filter.hpp -- semi-static floating-point filters for orient2d, incircle
+ * and the dot and cross signs of two differences: the double evaluation of
+ * the determinant together with an a-priori bound on its rounding error,
+ * derived below.  When |det| exceeds the bound the
  * double sign is the exact sign; otherwise the filter abstains and
  * predicates.cpp asks CGAL's exact predicate.  Internal to the bridge (tests
  * include it to count abstentions); not installed.
@@ -96,6 +97,19 @@ constexpr double kOrientPermMin = 0x1p-900;
 constexpr double kIncircleC = (10.0 + 256.0 * kU) * kU;
 constexpr double kIncircleFactorMin = 0x1p-440;
 
+/** Sign of u v - w z, where left = fl(u v), right = fl(w z) and each of
+ *  u, v, w, z is one rounded difference of input coordinates (a negation,
+ *  being exact, may stand in front of a product): the error model of
+ *  orient2d above (n = 3, k = 4), whose constants it uses.  0 when the
+ *  filter abstains. */
+inline int product_difference(double left, double right) noexcept {
+  const double det = left - right;
+  const double perm = std::fabs(left) + std::fabs(right);
+  const double bound = kOrientC * perm;
+  if (perm >= kOrientPermMin && std::fabs(det) > bound) return det > 0 ? 1 : -1;
+  return 0;
+}
+
 /** Sign of the orientation of (a, b, c) (+1 counter-clockwise, -1
  *  clockwise) when the double evaluation certifies it; 0 when the filter
  *  abstains (near-collinear, collinear, underflow, overflow).  Never returns
@@ -105,12 +119,24 @@ inline int orient2d(const double a[2], const double b[2],
                     const double c[2]) noexcept {
   const double acx = a[0] - c[0], bcx = b[0] - c[0];
   const double acy = a[1] - c[1], bcy = b[1] - c[1];
-  const double left = acx * bcy, right = acy * bcx;
-  const double det = left - right;
-  const double perm = std::fabs(left) + std::fabs(right);
-  const double bound = kOrientC * perm;
-  if (perm >= kOrientPermMin && std::fabs(det) > bound) return det > 0 ? 1 : -1;
-  return 0;
+  return product_difference(acx * bcy, acy * bcx);
+}
+
+/** Sign of (b - a) . (d - c) when certified, else 0 (the monomials
+ *  (bx - ax)(dx - cx) are those of orient2d: two differences, a product). */
+inline int dot(const double a[2], const double b[2], const double c[2],
+               const double d[2]) noexcept {
+  const double ux = b[0] - a[0], uy = b[1] - a[1];
+  const double vx = d[0] - c[0], vy = d[1] - c[1];
+  return product_difference(ux * vx, -(uy * vy));
+}
+
+/** Sign of (b - a) x (d - c) = ux vy - uy vx when certified, else 0. */
+inline int cross(const double a[2], const double b[2], const double c[2],
+                 const double d[2]) noexcept {
+  const double ux = b[0] - a[0], uy = b[1] - a[1];
+  const double vx = d[0] - c[0], vy = d[1] - c[1];
+  return product_difference(ux * vy, uy * vx);
 }
 
 /** Sign of the in-circle determinant of d against (a, b, c) (+1 inside for

@@ -16,8 +16,15 @@
  * i.e. inside it when a, b, c are counter-clockwise: again our +1, and for
  * clockwise a, b, c it is the sign of the same determinant as the naive one.
  * So both CGAL enums map to int unchanged.
+ *
+ * The dot and cross signs of two differences, (b - a) . (d - c) and
+ * (b - a) x (d - c), are no kernel predicate (the difference vectors would
+ * be rounded constructions in Epick), so their exact fallback evaluates the
+ * expression in CGAL::Mpzf, the exact floating-point type behind Epick's
+ * own fallback: every double converts exactly and +, -, * are exact.
  */
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Mpzf.h>
 
 #include "filter.hpp"
 #include "guard.hpp"
@@ -68,7 +75,33 @@ TDVCG_NOINLINE int incircle_exact(const double a[2], const double b[2],
   });
 }
 
+/* Exact sign of u v + s w z for the differences u = b - a, ... in Mpzf;
+ * dot: (ux vx) + (uy vy), cross: (ux vy) - (uy vx). */
+TDVCG_NOINLINE int difference_products_exact(const double a[2], const double b[2],
+                                             const double c[2], const double d[2],
+                                             bool is_cross) noexcept {
+  return guarded_sign([&]() {
+    using CGAL::Mpzf;
+    const Mpzf ux = Mpzf(b[0]) - Mpzf(a[0]), uy = Mpzf(b[1]) - Mpzf(a[1]);
+    const Mpzf vx = Mpzf(d[0]) - Mpzf(c[0]), vy = Mpzf(d[1]) - Mpzf(c[1]);
+    const Mpzf v = is_cross ? ux * vy - uy * vx : ux * vx + uy * vy;
+    return static_cast<int>(CGAL::sign(v));
+  });
+}
+
 }  // namespace
+
+int tdvcg_dot_sign(const double a[2], const double b[2], const double c[2],
+                   const double d[2]) noexcept {
+  const int s = tdvcg_filter::dot(a, b, c, d);
+  return s != 0 ? s : difference_products_exact(a, b, c, d, false);
+}
+
+int tdvcg_cross_sign(const double a[2], const double b[2], const double c[2],
+                     const double d[2]) noexcept {
+  const int s = tdvcg_filter::cross(a, b, c, d);
+  return s != 0 ? s : difference_products_exact(a, b, c, d, true);
+}
 
 int tdvcg_orient2d(const double a[2], const double b[2],
                    const double c[2]) noexcept {

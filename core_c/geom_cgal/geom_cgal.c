@@ -132,6 +132,8 @@ void tdv_geom_cgal(tdv_geom *g, tdv_predicates p, tdv_constructions c) {
                                                   : TDV_CONSTRUCTIONS_DOUBLE;
   g->orient2d = naive ? tdvcg_orient2d_naive : tdvcg_orient2d;
   g->incircle = naive ? tdvcg_incircle_naive : tdvcg_incircle;
+  g->dot_sign = tdvcg_dot_sign;
+  g->cross_sign = tdvcg_cross_sign;
   g->circumcenter = g->constructions == TDV_CONSTRUCTIONS_EXACT
                         ? circumcenter_exact
                         : circumcenter_double;

@@ -98,6 +98,47 @@ int tdv_oracle_orient2d(const double a[2], const double b[2],
   return s;
 }
 
+/* Sign of (b - a) . (d - c) (is_cross = 0) or (b - a) x (d - c). */
+static int difference_products(const double a[2], const double b[2],
+                               const double c[2], const double d[2],
+                               int is_cross) {
+  const double v[8] = {a[0], a[1], b[0], b[1], c[0], c[1], d[0], d[1]};
+  mpz_t z[8], det, t;
+  int s, k;
+  for (k = 0; k < 8; ++k) mpz_init(z[k]);
+  mpz_init(det);
+  mpz_init(t);
+  to_integers(8, v, z);
+  mpz_sub(z[2], z[2], z[0]); /* u = b - a */
+  mpz_sub(z[3], z[3], z[1]);
+  mpz_sub(z[6], z[6], z[4]); /* w = d - c */
+  mpz_sub(z[7], z[7], z[5]);
+  if (is_cross) {
+    mpz_mul(det, z[2], z[7]);
+    mpz_mul(t, z[3], z[6]);
+    mpz_sub(det, det, t);
+  } else {
+    mpz_mul(det, z[2], z[6]);
+    mpz_mul(t, z[3], z[7]);
+    mpz_add(det, det, t);
+  }
+  s = mpz_sgn(det);
+  mpz_clear(t);
+  mpz_clear(det);
+  for (k = 0; k < 8; ++k) mpz_clear(z[k]);
+  return s;
+}
+
+int tdv_oracle_dot_sign(const double a[2], const double b[2],
+                        const double c[2], const double d[2]) {
+  return difference_products(a, b, c, d, 0);
+}
+
+int tdv_oracle_cross_sign(const double a[2], const double b[2],
+                          const double c[2], const double d[2]) {
+  return difference_products(a, b, c, d, 1);
+}
+
 int tdv_oracle_incircle(const double a[2], const double b[2],
                         const double c[2], const double d[2]) {
   const double v[8] = {a[0], a[1], b[0], b[1], c[0], c[1], d[0], d[1]};

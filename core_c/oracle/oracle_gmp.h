@@ -1,5 +1,5 @@
 /*
- * oracle_gmp.h -- exact orientation and in-circle signs, and correctly
+ * oracle_gmp.h -- exact orientation, in-circle, dot and cross signs, and correctly
  * rounded circumcentres, in GMP rationals, independent of CGAL: the
  * reference the bridge is tested against, and the "truth" of `tdv bench`.
  *
@@ -29,6 +29,14 @@ int tdv_oracle_orient2d(const double a[2], const double b[2],
  *  checked): every coordinate finite.  Cannot fail.  O(1). */
 int tdv_oracle_incircle(const double a[2], const double b[2],
                         const double c[2], const double d[2]);
+
+/** Exact signs of (b - a) . (d - c) and of (b - a) x (d - c) = (bx - ax)
+ *  (dy - cy) - (by - ay)(dx - cx).  Precondition (not checked): every
+ *  coordinate finite.  Cannot fail.  O(1). */
+int tdv_oracle_dot_sign(const double a[2], const double b[2],
+                        const double c[2], const double d[2]);
+int tdv_oracle_cross_sign(const double a[2], const double b[2],
+                          const double c[2], const double d[2]);
 
 /** The circumcentre of triangle (a, b, c), either orientation, computed in
  *  rationals and rounded once to the nearest double per coordinate (ties to

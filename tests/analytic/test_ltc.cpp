@@ -505,7 +505,7 @@ TEST_CASE("small-shear law eq:LTC_transformation", "[analytic][ltc]") {
 
 TEST_CASE("nematic averages N, Q, theta", "[analytic][ltc]") {
   // All at phi = 0: every e^{2i phi} = 1, N = 1, Q = <q>, theta = 0.
-  std::vector<tdv_ltc> l = {{0.2, 1.0, 0.0, 1.0}, {0.6, 2.0, 0.0, 1.0}, {0.4, 0.0, 0.0, 1.0}};
+  std::vector<tdv_ltc> l = {{0.2, 1.0, 0.0, 1.0, -1}, {0.6, 2.0, 0.0, 1.0, -1}, {0.4, 0.0, 0.0, 1.0, -1}};
   double qbar, N, Q, theta;
   CHECK(tdv_ltc_average(l.data(), 3, nullptr, &qbar, &N, &Q, &theta) == 3);
   CHECK(qbar == Approx(0.4).epsilon(1e-15));
@@ -514,13 +514,13 @@ TEST_CASE("nematic averages N, Q, theta", "[analytic][ltc]") {
   CHECK(theta == 0.0);
   // phi = 0 and pi/2: e^{0} + e^{i pi} = 0, N = 0 exactly, theta = 0 by
   // convention; weighted Q = |0.2 - 0.6|/2 = 0.2.
-  l = {{0.2, 0.0, 0.0, 1.0}, {0.6, 0.0, kPi / 2, 1.0}};
+  l = {{0.2, 0.0, 0.0, 1.0, -1}, {0.6, 0.0, kPi / 2, 1.0, -1}};
   CHECK(tdv_ltc_average(l.data(), 2, nullptr, &qbar, &N, &Q, &theta) == 2);
   CHECK(N == 0.0);
   CHECK(theta == 0.0);
   CHECK(Q == Approx(0.2).epsilon(1e-15));
   // The mask keeps triangles 0 and 2 (both at phi = 1.0) and drops 1.
-  l = {{0.5, 0.0, 1.0, 1.0}, {0.9, 0.0, 2.5, 1.0}, {0.3, 0.0, 1.0, 1.0}};
+  l = {{0.5, 0.0, 1.0, 1.0, -1}, {0.9, 0.0, 2.5, 1.0, -1}, {0.3, 0.0, 1.0, 1.0, -1}};
   const unsigned char mask[3] = {1, 0, 1};
   CHECK(tdv_ltc_average(l.data(), 3, mask, &qbar, &N, &Q, &theta) == 2);
   CHECK(qbar == Approx(0.4).epsilon(1e-15));
@@ -528,7 +528,7 @@ TEST_CASE("nematic averages N, Q, theta", "[analytic][ltc]") {
   CHECK(theta == Approx(1.0).epsilon(1e-15));
   // Across the wrap of the nematic angle: phi = 0.1 and pi - 0.1 average to
   // theta = 0 (mod pi), with N = |e^{0.2i} + e^{-0.2i}|/2 = cos(0.2).
-  l = {{0.5, 0.0, 0.1, 1.0}, {0.5, 0.0, kPi - 0.1, 1.0}};
+  l = {{0.5, 0.0, 0.1, 1.0, -1}, {0.5, 0.0, kPi - 0.1, 1.0, -1}};
   tdv_ltc_average(l.data(), 2, nullptr, &qbar, &N, &Q, &theta);
   CHECK(N == Approx(std::cos(0.2)).epsilon(1e-15));
   CHECK(axis_diff(theta, 0.0) < 1e-15);

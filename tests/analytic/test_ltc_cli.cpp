@@ -90,6 +90,29 @@ TEST_CASE("tdv ltc: right isosceles triangle as JSON", "[analytic][ltc][cli]") {
   CHECK(has(r.out, "\"corners\": [[0, 0], [1, 0], [0, 1]]"));
 }
 
+TEST_CASE("tdv ltc: mixed-scale triangles are classified exactly (issue 13)", "[analytic][ltc][cli]") {
+  // a = (0, 0), b = (1e300, 0), c = (1e-300, 1e-300): the angle at c is
+  // 3 pi/4 less about 1e-600 (edges (-t, -t) and (B - t, -t)): obtuse.
+  const result ob = run(TDV_BINARY " ltc 0 0 1e300 0 1e-300 1e-300");
+  REQUIRE(ob.status == 0);
+  CHECK(number(ob.out, "max_angle") == Approx(3 * kPi / 4).epsilon(1e-15));
+  CHECK(has(ob.out, "\"angle_class\": \"obtuse\""));
+  CHECK(has(ob.out, "\"past_t1\": true"));
+  // a = (0, 0), b = (1e-300, 0), c = (0, 1e300): right at a exactly, and
+  // the printed largest angle is pi/2, not pi.
+  const result rt = run(TDV_BINARY " ltc 0 0 1e-300 0 0 1e300");
+  REQUIRE(rt.status == 0);
+  CHECK(number(rt.out, "max_angle") == kPi / 2);
+  CHECK(has(rt.out, "\"angle_class\": \"right\""));
+  CHECK(has(rt.out, "\"past_t1\": false"));
+  // Coordinates 2^-1074 and 2^1023 in one triangle: the rational class.
+  const double xy[6] = {0, 0, 0x1p-1074, 0, 0x1p-1074, 0x1.fffffffffffffp+1023};
+  const result ex = ltc_cli(xy);
+  REQUIRE(ex.status == 0);
+  CHECK(exact_class(xy) == 0);
+  CHECK(has(ex.out, "\"angle_class\": \"right\""));
+}
+
 TEST_CASE("tdv ltc: past_t1 is exact where the rounded angle is not", "[analytic][ltc][cli]") {
   // c = (-1e-300, 1) makes the angle at a = 0 exceed pi/2 by 1e-300: the
   // printed max_angle rounds to pi/2, the verdict does not.

@@ -323,3 +323,155 @@ TEST_CASE("filter: decides more than 99% of random inputs", "[bridge]") {
   CHECK(near_in < 10000);
   CHECK(near_or < 10000);
 }
+
+namespace {
+
+// Dot and cross signs of two differences, (b - a) . (d - c) and
+// (b - a) x (d - c), against the GMP oracle: bridge and filter.
+struct DiffTally {
+  Tally dot, cross;
+};
+
+void check_differences(const Quad &q, DiffTally &t) {
+  const double *a = q.p[0], *b = q.p[1], *c = q.p[2], *d = q.p[3];
+  const int dot = tdv_oracle_dot_sign(a, b, c, d), cross = tdv_oracle_cross_sign(a, b, c, d);
+  const int fd = tdvcg_filter::dot(a, b, c, d), fc = tdvcg_filter::cross(a, b, c, d);
+  ++t.dot.calls;
+  ++t.cross.calls;
+  t.dot.bridge_wrong += tdvcg_dot_sign(a, b, c, d) != dot;
+  t.cross.bridge_wrong += tdvcg_cross_sign(a, b, c, d) != cross;
+  t.dot.filter_decided += fd != 0;
+  t.cross.filter_decided += fc != 0;
+  t.dot.filter_wrong += fd != 0 && fd != dot;
+  t.cross.filter_wrong += fc != 0 && fc != cross;
+}
+
+// Integer points times 2^-29 (every coordinate and difference exact): a,
+// b = a + v, and elsewhere c, d = c + m perp(v), perp(x, y) = (-y, x), so
+// (b - a) . (d - c) = m (vx (-vy) + vy vx) = 0 exactly.
+Quad perpendicular_lattice(Rng &g) {
+  const long X = g.integer(1L << 28), Y = g.integer(1L << 28);
+  const long vx = g.integer(1L << 12), vy = g.integer(1L << 12);
+  const long m = g.integer(1L << 15), X2 = g.integer(1L << 28), Y2 = g.integer(1L << 28);
+  const long x[4] = {X, X + vx, X2, X2 - m * vy}, y[4] = {Y, Y + vy, Y2, Y2 + m * vx};
+  Quad q{};
+  for (int k = 0; k < 4; ++k) {
+    q.p[k][0] = std::ldexp(static_cast<double>(x[k]), -29);
+    q.p[k][1] = std::ldexp(static_cast<double>(y[k]), -29);
+  }
+  return q;
+}
+
+// The same with d - c = m v: parallel, cross sign 0.
+Quad parallel_lattice(Rng &g) {
+  Quad q = perpendicular_lattice(g);
+  // w = d - c = m (-vy, vx), so d' = c + (wy, -wx) = c + m (vx, vy) = c + m v
+  // (exact: the coordinates are small integers times 2^-29).
+  const double wx = q.p[3][0] - q.p[2][0], wy = q.p[3][1] - q.p[2][1];
+  q.p[3][0] = q.p[2][0] + wy;
+  q.p[3][1] = q.p[2][1] - wx;
+  return q;
+}
+
+}  // namespace
+
+TEST_CASE("filter: dot and cross signs of differences agree with the GMP oracle",
+          "[bridge]") {
+  Rng g(20261222);
+  for (int e : kScales) {
+    DiffTally random, zero_dot, zero_cross, near;
+    for (int i = 0; i < 1000; ++i) {
+      check_differences(scaled(random_unit(g), e), random);
+      const Quad p = scaled(perpendicular_lattice(g), e), l = scaled(parallel_lattice(g), e);
+      // Down to 2^-1045 the scaled integers are still exact doubles.
+      if (e >= -1045) {
+        REQUIRE(tdv_oracle_dot_sign(p.p[0], p.p[1], p.p[2], p.p[3]) == 0);
+        REQUIRE(tdv_oracle_cross_sign(l.p[0], l.p[1], l.p[2], l.p[3]) == 0);
+      }
+      check_differences(p, zero_dot);
+      check_differences(l, zero_cross);
+      // Near-collinear a, b, c with d = c + (b - a) turned a hair: both
+      // signs close to a tie.
+      Quad n = near_collinear(g);
+      n.p[3][0] = n.p[2][0] + (n.p[1][1] - n.p[0][1]) + std::ldexp(1.0, -50) * g.integer(4);
+      n.p[3][1] = n.p[2][1] - (n.p[1][0] - n.p[0][0]);
+      check_differences(scaled(n, e), near);
+    }
+    INFO("scale 2^" << e);
+    for (const DiffTally *t : {&random, &zero_dot, &zero_cross, &near}) {
+      CHECK(t->dot.bridge_wrong == 0);
+      CHECK(t->cross.bridge_wrong == 0);
+      CHECK(t->dot.filter_wrong == 0);
+      CHECK(t->cross.filter_wrong == 0);
+    }
+    // An exact tie is left to the exact arithmetic.
+    if (e >= -1045) {
+      CHECK(zero_dot.dot.filter_decided == 0);
+      CHECK(zero_cross.cross.filter_decided == 0);
+    }
+    // Inside the filter's range it decides nearly every random input.
+    if (e >= -400 && e <= 500) {
+      CHECK(random.dot.filter_decided > 950);
+      CHECK(random.cross.filter_decided > 950);
+    }
+  }
+  DiffTally mixed;
+  for (int i = 0; i < 20000; ++i) check_differences(mixed_magnitudes(g), mixed);
+  CHECK(mixed.dot.bridge_wrong == 0);
+  CHECK(mixed.cross.bridge_wrong == 0);
+  CHECK(mixed.dot.filter_wrong == 0);
+  CHECK(mixed.cross.filter_wrong == 0);
+}
+
+TEST_CASE("dot and cross signs: hand-computed values at the ends of the range",
+          "[bridge]") {
+  struct Case {
+    double a[2], b[2], c[2], d[2];
+    int dot, cross;
+  };
+  const double big = 0x1.fffffffffffffp+1023, tiny = 0x1p-1074;
+  const Case cases[] = {
+      // u = (1, 0), w = (0, 1): dot 0, cross 1*1 - 0*0 = +1.
+      {{0, 0}, {1, 0}, {0, 0}, {0, 1}, 0, 1},
+      // u = (1, 2), w = (3, -1): dot 3 - 2 = +1, cross -1 - 6 = -7.
+      {{1, 1}, {2, 3}, {-1, 4}, {2, 3}, 1, -1},
+      // A zero difference: both 0 exactly.
+      {{5, 5}, {5, 5}, {0, 0}, {1, 1}, 0, 0},
+      {{1e300, -1e300}, {3, 4}, {-7, 2}, {-7, 2}, 0, 0},
+      // u = (1e300, 0), w = (1e-300, 1e-300): dot 1 > 0, cross 1 > 0; the
+      // products are of order 1, the coordinates 600 decades apart.
+      {{0, 0}, {1e300, 0}, {0, 0}, {1e-300, 1e-300}, 1, 1},
+      // The corner c = (t, t) of `tdv ltc 0 0 1e300 0 1e-300 1e-300`, t =
+      // 1e-300, B = 1e300 (as doubles): u = a - c = (-t, -t), w = b - c =
+      // (B - t, -t); dot = -t (B - t) + t^2 = -t B + 2 t^2 < 0 (obtuse),
+      // cross = (-t)(-t) - (-t)(B - t) = t B > 0.
+      {{1e-300, 1e-300}, {0, 0}, {1e-300, 1e-300}, {1e300, 0}, -1, 1},
+      // Subnormal differences: u = (2^-1074, 0), w = (0, 2^-1074): the
+      // products underflow to 0 in double, the exact values are 0 and
+      // 2^-2148 > 0.
+      {{0, 0}, {tiny, 0}, {0, 0}, {0, tiny}, 0, 1},
+      {{0, 0}, {tiny, tiny}, {0, 0}, {tiny, -tiny}, 0, -1},
+      {{0, 0}, {tiny, tiny}, {0, 0}, {tiny, tiny}, 1, 0},
+      // Differences that overflow (big - (-big) = inf in double): the exact
+      // dot of u = (2 big, 0) and w = (2 big, -2 big) is 4 big^2 > 0, the
+      // cross -4 big^2 < 0.
+      {{-big, 0}, {big, 0}, {-big, big}, {big, -big}, 1, -1},
+      // A perpendicular pair at the top of the range: u = (2 big, 2 big), w =
+      // (-2 big, 2 big): dot -4 big^2 + 4 big^2 = 0, cross 8 big^2 > 0.
+      {{-big, -big}, {big, big}, {big, -big}, {-big, big}, 0, 1},
+  };
+  int k = 0;
+  for (const Case &t : cases) {
+    INFO("case " << k++);
+    // The hand-computed signs hold for the oracle and the bridge alike.
+    CHECK(tdv_oracle_dot_sign(t.a, t.b, t.c, t.d) == t.dot);
+    CHECK(tdv_oracle_cross_sign(t.a, t.b, t.c, t.d) == t.cross);
+    CHECK(tdvcg_dot_sign(t.a, t.b, t.c, t.d) == t.dot);
+    CHECK(tdvcg_cross_sign(t.a, t.b, t.c, t.d) == t.cross);
+    // Swapping the pairs: dot symmetric, cross antisymmetric.
+    CHECK(tdvcg_dot_sign(t.c, t.d, t.a, t.b) == t.dot);
+    CHECK(tdvcg_cross_sign(t.c, t.d, t.a, t.b) == -t.cross);
+    // cross(a, b, a, c) is the orientation of (a, b, c).
+    CHECK(tdvcg_cross_sign(t.a, t.b, t.a, t.d) == tdvcg_orient2d(t.a, t.b, t.d));
+  }
+}

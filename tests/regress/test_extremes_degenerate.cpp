@@ -4,6 +4,8 @@
 // inverts a triangle or a mesh file holds a non-finite number.
 #include "extremes_support.h"
 
+#include <gmpxx.h>
+
 using namespace tdvx;
 
 TEST_CASE("needles: q -> 1 without NaN up to the least subnormal: collinear or coincident corners are TDV_EDEGEN",
@@ -58,7 +60,7 @@ TEST_CASE("needles: q -> 1 without NaN up to the least subnormal: collinear or c
   SECTION("exactly collinear, coincident, non-finite") {
     const double mid[2] = {0.5, 0}, far[2] = {3, 0}, nan2[2] = {0.5, NAN};
     for (const tdv_geom *g : {&geo().exact, (const tdv_geom *)nullptr}) {
-      tdv_ltc l{-1, -1, -1, -1};
+      tdv_ltc l{-1, -1, -1, -1, -1};
       tdv_err err{};
       CHECK(tdv_ltc_triangle(a, b, mid, g, &l, &err) == TDV_EDEGEN);
       CHECK(std::string(err.msg).find("collinear") != std::string::npos);
@@ -68,6 +70,100 @@ TEST_CASE("needles: q -> 1 without NaN up to the least subnormal: collinear or c
       CHECK(tdv_ltc_triangle(a, b, nan2, g, &l, &err) == TDV_EINVAL);
       CHECK(l.q == -1); // untouched on failure
     }
+  }
+}
+
+namespace {
+
+// The interior angle at corner o between p and r, from the exact
+// differences: atan2(|cross|, dot) with the larger of the two rounded
+// once, as a ratio, to a double in [-1, 1] (so each angle is within about
+// an ulp of pi), never from a rounded difference.
+double exact_corner_angle(const double o[2], const double p[2], const double r[2]) {
+  const mpq_class ux = mpq_class(p[0]) - o[0], uy = mpq_class(p[1]) - o[1];
+  const mpq_class vx = mpq_class(r[0]) - o[0], vy = mpq_class(r[1]) - o[1];
+  const mpq_class cross = abs(ux * vy - uy * vx), dot = ux * vx + uy * vy;
+  const double pi = std::acos(-1.0);
+  if (abs(dot) >= cross) {
+    const double t = std::atan(mpq_class(cross / dot).get_d());
+    return dot > 0 ? t : pi + t;
+  }
+  return pi / 2 - std::atan(mpq_class(dot / cross).get_d());
+}
+
+// -1 acute, 0 right, +1 obtuse from the GMP oracle's dot signs.
+int oracle_angle_class(const double *p[3]) {
+  int worst = -1;
+  for (int k = 0; k < 3; k++)
+    worst = std::max(worst, -tdv_oracle_dot_sign(p[k], p[(k + 1) % 3], p[k], p[(k + 2) % 3]));
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("mixed-scale triangles: exact angle class and accurate largest angle (issue 13)",
+          "[regress][extremes][ltc]") {
+  const double pi = std::acos(-1.0), eps = DBL_EPSILON;
+  SECTION("the issue's two triangles") {
+    // a = (0, 0), b = (B, 0), c = (t, t), B = 1e300, t = 1e-300: at c the
+    // edges (-t, -t) and (B - t, -t) meet at 3 pi/4 less about t/B: obtuse,
+    // past the T1 threshold.  A needle: q = 1 and psi = 0 to double (1 - q
+    // is of order (t/B)^2).
+    const double a[2] = {0, 0}, b[2] = {1e300, 0}, c[2] = {1e-300, 1e-300};
+    // a = (0, 0), b = (t, 0), c = (0, B): right at a exactly.
+    const double b2[2] = {1e-300, 0}, c2[2] = {0, 1e300};
+    tdv_ltc l{}, r{};
+    tdv_err err{};
+    REQUIRE(tdv_ltc_triangle(a, b, c, &geo().exact, &l, &err) == TDV_OK);
+    CHECK(l.angle_class == 1);
+    CHECK(std::fabs(l.max_angle - 3 * pi / 4) <= 2 * eps);
+    CHECK(l.q == 1.0);
+    CHECK(l.psi == 0.0);
+    REQUIRE(tdv_ltc_triangle(a, b2, c2, &geo().exact, &r, &err) == TDV_OK);
+    CHECK(r.angle_class == 0);
+    CHECK(r.max_angle == pi / 2);
+    CHECK(r.q == 1.0);
+    // Without the exact table the collinearity test is the double cross
+    // product of edges scaled together, in which the short edge's 1e-300
+    // underflows: both are refused as collinear, not misclassified.
+    CHECK(tdv_ltc_triangle(a, b, c, nullptr, &l, &err) == TDV_EDEGEN);
+    CHECK(std::string(err.msg) == "ltc: corners collinear (double cross product 0)");
+    CHECK(tdv_ltc_triangle(a, b2, c2, nullptr, &r, &err) == TDV_EDEGEN);
+  }
+  SECTION("random corners of independent magnitudes 2^-1000 .. 2^1000") {
+    // Each coordinate m 2^e, m uniform in (-1, 1), e uniform in [-1000,
+    // 1000]: differences and products span the whole double range.  The
+    // class must be the oracle's on every one, the largest angle within a
+    // few ulps of the exact one.
+    tdvt::rng_ptr rng = tdvt::make_rng(13);
+    int seen[3] = {0, 0, 0}, checked = 0;
+    for (int i = 0; i < 20000; i++) {
+      double xy[3][2];
+      for (auto &pt : xy)
+        for (double &v : pt)
+          v = std::ldexp(2 * gsl_rng_uniform(rng.get()) - 1,
+                         (int)gsl_rng_uniform_int(rng.get(), 2001) - 1000);
+      const double *p[3] = {xy[0], xy[1], xy[2]};
+      if (tdv_oracle_orient2d(p[0], p[1], p[2]) == 0) continue;
+      tdv_ltc l{};
+      tdv_err err{};
+      REQUIRE(tdv_ltc_triangle(p[0], p[1], p[2], &geo().exact, &l, &err) == TDV_OK);
+      const int cls = oracle_angle_class(p);
+      double want = 0;
+      for (int k = 0; k < 3; k++)
+        want = std::max(want, exact_corner_angle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]));
+      INFO(xy[0][0] << " " << xy[0][1] << " " << xy[1][0] << " " << xy[1][1] << " " << xy[2][0]
+                    << " " << xy[2][1]);
+      CHECK(l.angle_class == cls);
+      CHECK(std::fabs(l.max_angle - want) <= 4 * eps);
+      CHECK((std::isfinite(l.q) && l.q >= 0 && l.q <= 1));
+      CHECK((l.psi >= 0 && l.psi <= pi && l.phi >= 0 && l.phi < pi));
+      seen[cls + 1]++;
+      checked++;
+    }
+    CHECK(checked > 19000);
+    CHECK(seen[0] > 0); // acute and obtuse both met (a random mixed-scale
+    CHECK(seen[2] > 0); // triangle is nearly always a needle, so obtuse)
   }
 }
 

@@ -88,14 +88,16 @@ TEST_CASE("faults: TDV_EBRIDGE through tdv_geom_cgal's circumcentre and Delaunay
 TEST_CASE("faults: TDV_EINTERNAL through the LTC output check", "[unit][faults]") {
   // Equilateral triangle: q = 0 (an isotropic shape), largest angle pi/3.
   const double a[2] = {0, 0}, b[2] = {1, 0}, c[2] = {0.5, std::sqrt(3.0) / 2};
-  const tdv_ltc sentinel = {-7.0, -7.0, -7.0, -7.0};
+  const tdv_ltc sentinel = {-7.0, -7.0, -7.0, -7.0, -7};
   tdv_ltc l = sentinel;
   tdv_err err{};
   tdv_test_fail(TDV_EINTERNAL, 1);
   CHECK(tdv_ltc_triangle(a, b, c, nullptr, &l, &err) == TDV_EINTERNAL);
   CHECK(err.code == TDV_EINTERNAL);
   CHECK(std::string(err.msg) == "ltc: non-finite LTC");
-  CHECK(std::memcmp(&l, &sentinel, sizeof l) == 0); // *out untouched on failure
+  // *out untouched on failure
+  CHECK((l.q == sentinel.q && l.psi == sentinel.psi && l.phi == sentinel.phi &&
+         l.max_angle == sentinel.max_angle && l.angle_class == sentinel.angle_class));
   err = tdv_err{};
   CHECK(tdv_ltc_triangle(a, b, c, nullptr, &l, &err) == TDV_OK);
   CHECK(l.q == Approx(0.0).margin(1e-12));

@@ -17,10 +17,11 @@ extern "C" {
 namespace {
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
-const tdv_ltc kSentinel = {-7.0, -7.0, -7.0, -7.0};
+const tdv_ltc kSentinel = {-7.0, -7.0, -7.0, -7.0, -7};
 
 bool untouched(const tdv_ltc &l) {
-  return std::memcmp(&l, &kSentinel, sizeof l) == 0;
+  return l.q == kSentinel.q && l.psi == kSentinel.psi && l.phi == kSentinel.phi &&
+         l.max_angle == kSentinel.max_angle && l.angle_class == kSentinel.angle_class;
 }
 
 // Status of tdv_ltc_triangle, with *l starting as the sentinel.
@@ -60,7 +61,12 @@ TEST_CASE("ltc: NULL arguments and an incomplete table are TDV_EINVAL", "[unit][
   tdv_geom empty = tdvt::exact_geom();
   empty.orient2d = nullptr;
   CHECK(tdv_ltc_triangle(a, b, c, &empty, &l, &err) == TDV_EINVAL);
-  CHECK(std::string(err.msg) == "ltc: geometry table without orient2d");
+  CHECK(std::string(err.msg) == "ltc: geometry table without orient2d or dot_sign");
+  CHECK(untouched(l));
+  // The angle class needs the exact dot sign as much as the orientation.
+  empty = tdvt::exact_geom();
+  empty.dot_sign = nullptr;
+  CHECK(tdv_ltc_triangle(a, b, c, &empty, &l, &err) == TDV_EINVAL);
   CHECK(untouched(l));
   // err may be NULL.
   CHECK(tdv_ltc_triangle(a, b, c, &empty, &l, nullptr) == TDV_EINVAL);

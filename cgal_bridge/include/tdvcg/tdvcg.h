@@ -71,6 +71,22 @@ int tdvcg_orient2d(const double a[2], const double b[2],
 int tdvcg_incircle(const double a[2], const double b[2], const double c[2],
                    const double d[2]) TDVCG_NOEXCEPT;
 
+/** Exact sign of the dot product (b - a) . (d - c) of two differences: +1,
+ *  0 (perpendicular, or a zero difference), -1.  Exact for every finite
+ *  input, however the magnitudes mix (a 2^-1074 difference against a
+ *  2^1023 one), with the exception of tdvcg_orient2d: 0 when the exact
+ *  arithmetic of a near-degenerate input cannot allocate.  At a corner,
+ *  tdvcg_dot_sign(o, p, o, r) < 0 says the angle p-o-r is obtuse. */
+int tdvcg_dot_sign(const double a[2], const double b[2], const double c[2],
+                   const double d[2]) TDVCG_NOEXCEPT;
+
+/** Exact sign of the cross product (b - a) x (d - c) = (bx - ax)(dy - cy)
+ *  - (by - ay)(dx - cx): +1 when d - c turns counter-clockwise from b - a,
+ *  0 parallel (or a zero difference), -1 clockwise; exact as
+ *  tdvcg_dot_sign.  tdvcg_cross_sign(a, b, a, c) = tdvcg_orient2d(a, b, c). */
+int tdvcg_cross_sign(const double a[2], const double b[2], const double c[2],
+                     const double d[2]) TDVCG_NOEXCEPT;
+
 /** Plain-double orientation: the sign of the 2x2 determinant evaluated in
  *  double arithmetic, as in Shewchuk's orient2dfast.  NOT ROBUST: can return a
  *  wrong sign near degeneracy, and 0 where products underflow. */

@@ -50,6 +50,15 @@ typedef struct tdv_geom {
   int (*incircle)(const double a[2], const double b[2], const double c[2],
                   const double d[2]);
 
+  /** Exact signs of (b - a) . (d - c) and of (b - a) x (d - c) (+1, 0, -1)
+   *  for every finite input, whatever the mix of magnitudes; in both
+   *  predicate modes (no plain-double counterpart is measured).  At a
+   *  corner o, dot_sign(o, p, o, r) < 0 says the angle p-o-r is obtuse. */
+  int (*dot_sign)(const double a[2], const double b[2], const double c[2],
+                  const double d[2]);
+  int (*cross_sign)(const double a[2], const double b[2], const double c[2],
+                    const double d[2]);
+
   /** Circumcentre of (a, b, c) into out[2].  TDV_EDEGEN when collinear or not
    *  representable; TDV_EINVAL on non-finite input; out untouched then. */
   tdv_status (*circumcenter)(const double a[2], const double b[2],

@@ -23,13 +23,20 @@ typedef struct tdv_ltc {
   double q;         /* anisotropy magnitude, [0, 1] */
   double psi;       /* shape phase, [0, pi] */
   double phi;       /* orientation of the major axis, [0, pi) */
-  double max_angle; /* largest interior angle, radians */
+  double max_angle; /* largest interior angle, radians (pi/2 when right) */
+  int angle_class;  /* -1 acute, 0 right, +1 obtuse (past the T1
+                       threshold): exact signs of the corners' dot products
+                       through the geometry table (tdv_geom dot_sign), from
+                       doubles without one */
 } tdv_ltc;
 
-/** LTC of the triangle with corners a, b, c (either orientation).
+/** LTC of the triangle with corners a, b, c (either orientation), for
+ *  every finite input however its magnitudes mix (each angle from edges
+ *  scaled by their own powers of two).
  *  TDV_EDEGEN when two corners coincide or the three are collinear (by the
  *  exact orientation sign when geo is non-NULL, else by a zero double cross
- *  product); TDV_EINVAL on non-finite input.  *out untouched on failure. */
+ *  product); TDV_EINVAL on non-finite input, or a geo without orient2d or
+ *  dot_sign.  *out untouched on failure. */
 tdv_status tdv_ltc_triangle(const double a[2], const double b[2],
                             const double c[2], const tdv_geom *geo,
                             tdv_ltc *out, tdv_err *err);
@@ -37,12 +44,13 @@ tdv_status tdv_ltc_triangle(const double a[2], const double b[2],
 /** LTC of every face of m into out[nf]; fails on the first degenerate face
  *  f with the codes of tdv_ltc_triangle (TDV_EDEGEN, TDV_EINVAL), naming
  *  it, with out[0..f) written.  TDV_EINVAL for a NULL mesh or output, or a
- *  geo without orient2d. */
+ *  geo without orient2d or dot_sign. */
 tdv_status tdv_ltc_faces(const tdv_mesh *m, const tdv_geom *geo,
                          tdv_ltc *out /* [nf] */, tdv_err *err);
 
-/** tdv_ltc_faces with only q computed (bit-identical to its q; psi, phi and
- *  max_angle set to 0), for callers that need q every step: no atan2. */
+/** tdv_ltc_faces with only q computed (bit-identical to its q; psi, phi,
+ *  max_angle and angle_class set to 0), for callers that need q every
+ *  step: no atan2. */
 tdv_status tdv_ltc_faces_q(const tdv_mesh *m, const tdv_geom *geo,
                            tdv_ltc *out /* [nf] */, tdv_err *err);
 

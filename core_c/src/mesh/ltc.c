@@ -40,36 +40,85 @@ static double reduce_half_turn(double x) {
   return x + 0.0;
 }
 
-/* Edge vectors in loop order, e[k] = p[k+1] - p[k], so e[0]+e[1]+e[2] = 0:
+/* Edge vectors in loop order, d[k] = p[k+1] - p[k], so d[0]+d[1]+d[2] = 0:
  *
  *              c = p[2]
  *             /  ^
- *       e[2] /    \ e[1]        e[2] runs c -> a, e[1] runs b -> c
+ *       d[2] /    \ d[1]        d[2] runs c -> a, d[1] runs b -> c
  *           v      \
- *   a = p[0] --e[0]--> b = p[1]
+ *   a = p[0] --d[0]--> b = p[1]
  *
- * multiplied by the one power of two that brings the largest component into
- * [1, 2).  The scaling is exact, so a triangle and its 2^k multiple give
- * bitwise identical results; no square or product below overflows, and only
- * an edge 2^-500 times shorter than the longest can underflow in its square,
- * where it no longer changes any result.  Corners beyond 2^1023 are halved
- * first so that differences
- * stay finite (halving is exact for all but subnormal coordinates, whose
- * lost last bit is 2^-2000 below such a triangle's size). */
-static void scaled_edges(const double *p[3], double e[3][2]) {
+ * Corners beyond 2^1023 are halved first so that differences stay finite
+ * (halving is exact for all but subnormal coordinates, whose lost last bit
+ * is 2^-2000 below such a triangle's size).  A difference of two distinct
+ * doubles is never 0 (gradual underflow), so no edge of distinct corners
+ * vanishes here. */
+static void edge_differences(const double *p[3], double d[3][2]) {
   double big = 0.0, pre;
   for (int k = 0; k < 3; k++)
     for (int i = 0; i < 2; i++) big = fmax(big, fabs(p[k][i]));
   pre = big >= 0x1p1023 ? 0.5 : 1.0;
-  big = 0.0;
   for (int k = 0; k < 3; k++)
-    for (int i = 0; i < 2; i++) {
-      e[k][i] = pre * p[(k + 1) % 3][i] - pre * p[k][i];
-      big = fmax(big, fabs(e[k][i]));
+    for (int i = 0; i < 2; i++) d[k][i] = pre * p[(k + 1) % 3][i] - pre * p[k][i];
+}
+
+/* v multiplied by the one power of two that brings its largest component
+ * into [1, 2): exact, and no square or product of such vectors overflows
+ * or (for the largest component) underflows.  A zero v stays 0 (ilogb(0)
+ * is no exponent). */
+static void scale_to_unit(const double v[2], double big, double out[2]) {
+  const int k = big == 0.0 ? 0 : -ilogb(big);
+  out[0] = ldexp(v[0], k);
+  out[1] = ldexp(v[1], k);
+}
+
+/* The edges d[3] scaled by one common power of two (the largest component
+ * into [1, 2)), so a triangle and its 2^k multiple give bitwise identical
+ * q, psi, phi; only an edge 2^-500 times shorter than the longest can
+ * underflow in its square, where it no longer changes q, psi or phi (the
+ * needle's limits q = 1, psi = 0 are reached in double long before). */
+static void scaled_edges(double d[3][2], double e[3][2]) {
+  double big = 0.0;
+  for (int k = 0; k < 3; k++) big = fmax(big, fmax(fabs(d[k][0]), fabs(d[k][1])));
+  for (int k = 0; k < 3; k++) scale_to_unit(d[k], big, e[k]);
+}
+
+/* The edges at corner k, u = d[k] leaving it and v = -d[k-1] leaving it
+ * too, each scaled by its own power of two so that neither underflows
+ * however the edge lengths mix. */
+static void corner_edges(double d[3][2], int k, double u[2], double v[2]) {
+  const double *u0 = d[k], *v0 = d[(k + 2) % 3];
+  const double w[2] = {-v0[0], -v0[1]};
+  scale_to_unit(u0, fmax(fabs(u0[0]), fabs(u0[1])), u);
+  scale_to_unit(w, fmax(fabs(w[0]), fabs(w[1])), v);
+}
+
+/* The interior angle at corner k: atan2(|cross|, dot) of its scaled edges
+ * stays accurate near 0 and pi, where acos does not. */
+static double corner_angle(double d[3][2], int k) {
+  double u[2], v[2];
+  corner_edges(d, k, u, v);
+  return atan2(fabs(u[0] * v[1] - u[1] * v[0]), u[0] * v[0] + u[1] * v[1]);
+}
+
+/* -1 acute, 0 right, +1 obtuse, decided at each corner o with the edges to
+ * p and r by the sign of (p - o) . (r - o): exactly through the geometry
+ * table, else from the scaled double edges (a caller without a table). */
+static int angle_class_of(const double *p[3], double d[3][2], const tdv_geom *geo) {
+  int worst = -1;
+  for (int k = 0; k < 3; k++) {
+    int s;
+    if (geo) {
+      s = geo->dot_sign(p[k], p[(k + 1) % 3], p[k], p[(k + 2) % 3]);
+    } else {
+      double u[2], v[2], dot;
+      corner_edges(d, k, u, v);
+      dot = u[0] * v[0] + u[1] * v[1];
+      s = (dot > 0.0) - (dot < 0.0);
     }
-  if (big == 0.0) return; /* equal corners, refused by the caller; ilogb(0) is no exponent */
-  for (int k = 0; k < 3; k++)
-    for (int i = 0; i < 2; i++) e[k][i] = ldexp(e[k][i], -ilogb(big));
+    if (-s > worst) worst = -s;
+  }
+  return worst;
 }
 
 /* PAPER: eq:Tfrak-def.  Edges sorted by increasing length, ties to the lower
@@ -151,12 +200,12 @@ static int same_point(const double *u, const double *v) {
 }
 
 /* The LTC of corners p[3]; f names the face in messages.  Validation first,
- * so *out is written only on success.  With q_only, psi, phi and max_angle
- * are left 0 (q is the same, bit for bit). */
+ * so *out is written only on success.  With q_only, psi, phi, max_angle
+ * and angle_class are left 0 (q is the same, bit for bit). */
 static tdv_status ltc_of(const double *p[3], const tdv_geom *geo, tdv_idx f,
                          int q_only, tdv_ltc *out, tdv_err *err) {
   static const int pairs[3][2] = {{0, 1}, {1, 2}, {0, 2}};
-  double e[3][2], tf[2][2], cross, dot;
+  double d[3][2], e[3][2], tf[2][2], cross;
   int s[3];
   tdv_ltc r;
   for (int k = 0; k < 3; k++)
@@ -169,7 +218,8 @@ static tdv_status ltc_of(const double *p[3], const tdv_geom *geo, tdv_idx f,
                pairs[k][1]);
       return fail_at(err, TDV_EDEGEN, f, what);
     }
-  scaled_edges(p, e);
+  edge_differences(p, d);
+  scaled_edges(d, e);
   cross = e[0][0] * e[1][1] - e[0][1] * e[1][0];
   if (geo ? geo->orient2d(p[0], p[1], p[2]) == 0 : cross == 0.0)
     return fail_at(err, TDV_EDEGEN, f,
@@ -178,16 +228,19 @@ static tdv_status ltc_of(const double *p[3], const tdv_geom *geo, tdv_idx f,
   hexanematic(e, tf, s);
   shape_from_matrix(tf, q_only, &r);
   r.max_angle = 0.0;
+  r.angle_class = 0;
   if (q_only) {
     *out = r;
     return TDV_OK;
   }
-  /* The largest angle sits where the two shorter edges meet; as loop-ordered
-   * vectors they point out of and into that corner, hence -dot.  atan2 of
-   * |cross| and dot stays accurate near 0 and pi, where acos does not. */
-  cross = e[s[0]][0] * e[s[1]][1] - e[s[0]][1] * e[s[1]][0];
-  dot = e[s[0]][0] * e[s[1]][0] + e[s[0]][1] * e[s[1]][1];
-  r.max_angle = atan2(fabs(cross), -dot);
+  /* The largest of the three angles rather than the one where the two
+   * shorter edges meet: which edges are shorter is a rounded decision that
+   * a mixed-scale triangle (lengths 1e300 and 1e300 - 1e-300) gets wrong. */
+  for (int k = 0; k < 3; k++) r.max_angle = fmax(r.max_angle, corner_angle(d, k));
+  r.angle_class = angle_class_of(p, d, geo);
+  /* A right triangle's largest angle is pi/2 exactly; print its nearest
+   * double rather than a rounding of it the exact class contradicts. */
+  if (r.angle_class == 0) r.max_angle = 0.5 * LTC_PI;
   /* No NaN travels: a non-finite result here would be a bug (the scaling
    * bounds every intermediate), not a property of the input. */
   if (!isfinite(r.q) || !isfinite(r.psi) || !isfinite(r.phi) ||
@@ -203,8 +256,8 @@ tdv_status tdv_ltc_triangle(const double a[2], const double b[2],
   const double *p[3] = {a, b, c};
   if (!a || !b || !c || !out)
     return TDV_FAIL(err, TDV_EINVAL, "ltc: NULL corner or output");
-  if (geo && !geo->orient2d)
-    return TDV_FAIL(err, TDV_EINVAL, "ltc: geometry table without orient2d");
+  if (geo && (!geo->orient2d || !geo->dot_sign))
+    return TDV_FAIL(err, TDV_EINVAL, "ltc: geometry table without orient2d or dot_sign");
   return ltc_of(p, geo, TDV_NONE, 0, out, err);
 }
 
@@ -214,8 +267,8 @@ tdv_status tdv_ltc_triangle(const double a[2], const double b[2],
 static tdv_status faces(const tdv_mesh *m, const tdv_geom *geo, int q_only, tdv_ltc *out,
                         tdv_err *err) {
   if (!m || !out) return TDV_FAIL(err, TDV_EINVAL, "ltc: NULL mesh or output");
-  if (geo && !geo->orient2d)
-    return TDV_FAIL(err, TDV_EINVAL, "ltc: geometry table without orient2d");
+  if (geo && (!geo->orient2d || !geo->dot_sign))
+    return TDV_FAIL(err, TDV_EINVAL, "ltc: geometry table without orient2d or dot_sign");
   for (tdv_idx f = 0; f < m->nf; f++) {
     double xy[3][2];
     const double *p[3] = {xy[0], xy[1], xy[2]};
