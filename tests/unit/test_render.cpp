@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mesh_fixtures.h"
+#include "png_image.h"
 extern "C" {
 #include "tdv/tdv_render.h"
 #include "tdv/tdv_voronoi.h"
@@ -32,29 +33,8 @@ struct temp_png {
   ~temp_png() { std::remove(path.c_str()); }
 };
 
-// A PNG read back: size and opaque pixels as 0xRRGGBB.
-struct image {
-  int width = 0, height = 0;
-  std::vector<uint32_t> px;
-  uint32_t at(double x, double y) const {
-    return px[size_t(int(y)) * width + size_t(int(x))] & 0xffffffu;
-  }
-};
-
-image load(const std::string &path) {
-  image im;
-  cairo_surface_t *s = cairo_image_surface_create_from_png(path.c_str());
-  REQUIRE(cairo_surface_status(s) == CAIRO_STATUS_SUCCESS);
-  im.width = cairo_image_surface_get_width(s);
-  im.height = cairo_image_surface_get_height(s);
-  const int stride = cairo_image_surface_get_stride(s);
-  const unsigned char *data = cairo_image_surface_get_data(s);
-  for (int y = 0; y < im.height; ++y)
-    for (int x = 0; x < im.width; ++x)
-      im.px.push_back(*reinterpret_cast<const uint32_t *>(data + size_t(y) * stride + 4 * x));
-  cairo_surface_destroy(s);
-  return im;
-}
+using image = tdvt::png_image;
+image load(const std::string &path) { return tdvt::load_png(path); }
 
 uint32_t hex(double rgb[3]) {
   auto byte = [](double c) { return uint32_t(std::lround(c * 255.0)); };
