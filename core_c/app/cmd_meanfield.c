@@ -24,6 +24,7 @@
 
 #include "app.h"
 #include "tdv/tdv_meanfield.h"
+#include "tdv/tdv_plot.h"
 #include "tdv/tdv_version.h"
 
 #define PATH_CAP 1200
@@ -438,6 +439,14 @@ static tdv_status solve_and_write(const tdv_meanfield_scene *sc, const char *dir
   if (s == TDV_OK) s = write_series(dir, sc, rows, n, run, err);
   if (s == TDV_OK) s = write_meta(dir, sc, n, run, err);
   if (s == TDV_OK && sc->has_isogonal) s = write_isogonal(dir, sc, err);
+  if (s == TDV_OK) {
+    char csv[1100], png[1100], title[1200];
+    snprintf(csv, sizeof csv, "%s/series.csv", dir);
+    snprintf(png, sizeof png, "%s/series.png", dir);
+    if (run) snprintf(title, sizeof title, "mean field (dashed) against the run %.1000s", a->from_run);
+    else snprintf(title, sizeof title, "mean field: %.1000s", a->scene);
+    s = tdv_plot_series_png(csv, png, title, err);
+  }
   if (s == TDV_OK && run) print_comparison(stdout, sc, rows, run);
   free(t);
   free(rows);
@@ -470,7 +479,7 @@ int tdv_cmd_meanfield(int argc, char **argv) {
     tdv_app_report("meanfield", s, &err);
     return TDV_EXIT_FAILED;
   }
-  fprintf(stderr, "tdv meanfield: wrote %s/{scene.ini,series.csv,series.meta%s}\n", dir,
+  fprintf(stderr, "tdv meanfield: wrote %s/{scene.ini,series.csv,series.meta,series.png%s}\n", dir,
           sc.has_isogonal ? ",isogonal.csv" : "");
   return TDV_EXIT_OK;
 }

@@ -3,8 +3,12 @@
  * STEP]` and `tdv run --resume DIR [--stop-after STEP]`: simulate a scene
  * and write DIR/scene.ini (resolved), DIR/series.csv (one row per output
  * step), DIR/final.mesh, DIR/status, DIR/events.csv when [output] events =
- * 1 and, unless [output] pictures = 0, DIR/first.png and DIR/final.png.
- * Progress goes to stderr when it is a terminal.
+ * 1 and, unless [output] pictures = 0, DIR/first.png, DIR/final.png and
+ * DIR/series.png (the order parameters against t).  [output] frames = K
+ * adds DIR/frames/frame_<i>.png, a picture every K output rows (i = step /
+ * (K output_every), so a resumed run numbers on), and DIR/movie.mp4 made
+ * of them by ffmpeg where it is installed.  Progress goes to stderr when
+ * it is a terminal.
  *
  * SIGINT and SIGTERM (a Slurm time limit) stop the run after the step in
  * progress: series.csv ends with a whole row, final.mesh holds the state
@@ -24,11 +28,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "app.h"
 #include "tdv/tdv_file.h"
 #include "tdv/tdv_mesh_io.h"
+#include "tdv/tdv_plot.h"
 #include "tdv/tdv_render.h"
 #include "tdv/tdv_scene.h"
 #include "tdv/tdv_sim.h"
@@ -110,6 +116,46 @@ static tdv_status write_picture(const run_files *rf, const tdv_sim *sim, const c
   s = tdv_render_cells_png(path, m, tdv_sim_cell_vertices(sim), face_q, &o, err);
   free(face_q);
   return s;
+}
+
+/* The frame of step k, when k is on the frames' cadence. */
+static tdv_status write_frame(const run_files *rf, const tdv_scene *sc, const tdv_sim *sim,
+                              long k, const tdv_sim_row *row, tdv_err *err) {
+  const long every = (long)sc->frames * sc->output_every;
+  char name[64], title[128];
+  if (!sc->frames || k % every != 0) return TDV_OK;
+  snprintf(name, sizeof name, "frames/frame_%05ld.png", k / every);
+  snprintf(title, sizeof title, "t = %.3f tau, mean q = %.3f, N = %.3f", row->t, row->q, row->N);
+  return write_picture(rf, sim, name, title, err);
+}
+
+/* DIR/movie.mp4 from the frames, 10 a second, by ffmpeg (its messages in
+   DIR/ffmpeg.log).  Not an error when ffmpeg is missing: the frames stay. */
+static void make_movie(const run_files *rf) {
+  char pattern[PATH_CAP], movie[PATH_CAP], log[PATH_CAP];
+  int status = 0;
+  pid_t pid;
+  path_in(rf, "frames/frame_%05d.png", pattern);
+  path_in(rf, "movie.mp4", movie);
+  path_in(rf, "ffmpeg.log", log);
+  pid = fork();
+  if (pid == 0) {
+    char *argv[] = {"ffmpeg", "-y", "-loglevel", "error", "-framerate", "10", "-i", pattern,
+                    "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-pix_fmt", "yuv420p", movie, NULL};
+    FILE *f = freopen(log, "w", stderr);
+    (void)f;
+    execvp("ffmpeg", argv);
+    _exit(127);
+  }
+  if (pid < 0 || waitpid(pid, &status, 0) < 0) {
+    fprintf(stderr, "tdv run: cannot start ffmpeg: %s\n", strerror(errno));
+    return;
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+    fprintf(stderr, "tdv run: ffmpeg is not installed; the frames are in %s/frames\n", rf->dir);
+  else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    fprintf(stderr, "tdv run: ffmpeg failed (see %s); the frames are in %s/frames\n", log,
+            rf->dir);
 }
 
 static tdv_status flushed(FILE *f, const char *name, tdv_err *err) {
@@ -283,6 +329,11 @@ static tdv_status run(const tdv_scene *sc, run_files *rf, int resume, long stop_
       s = write_picture(rf, sim, "first.png", title, err);
     }
   }
+  if (s == TDV_OK && sc->frames) {
+    path_in(rf, "frames", path);
+    s = tdv_app_mkdir(path, err);
+    if (s == TDV_OK && !resume) s = write_frame(rf, sc, sim, 0, &row, err);
+  }
   for (k = out->good_steps + 1; s == TDV_OK && k <= steps; k++) {
     if (tdv_app_stop_signal()) {
       out->stopped = 1;
@@ -297,6 +348,7 @@ static tdv_status run(const tdv_scene *sc, run_files *rf, int resume, long stop_
     if (sc->events) s = write_events(sim, rf, err);
     measured = k % sc->output_every == 0 || k == steps;
     if (s == TDV_OK && measured) s = measure_row(sim, rf, &row, err);
+    if (s == TDV_OK && measured) s = write_frame(rf, sc, sim, k, &row, err);
     if (tty && (k % 10 == 0 || k == steps)) progress(k, steps, &row);
     /* The hook of --stop-after: the signal path itself, at an exact step. */
     if (k == stop_after) raise(SIGTERM);
@@ -446,8 +498,21 @@ int tdv_cmd_run(int argc, char **argv) {
     fprintf(stderr, "tdv run: %s\n", what);
     return TDV_EXIT_STOPPED;
   }
+  if (sc.pictures) {
+    char csv[PATH_CAP], png[PATH_CAP], title[PATH_CAP + 64];
+    path_in(&rf, "series.csv", csv);
+    path_in(&rf, "series.png", png);
+    snprintf(title, sizeof title, "%.200s: %ld steps", a.scene, out.good_steps);
+    s = tdv_plot_series_png(csv, png, title, &err);
+    if (s != TDV_OK) {
+      tdv_app_report("run", s, &err);
+      write_status(&rf, "%d %s", TDV_EXIT_FAILED, err.msg);
+      return TDV_EXIT_FAILED;
+    }
+  }
+  if (sc.frames) make_movie(&rf);
   write_status(&rf, "%d finished after %ld steps", TDV_EXIT_OK, out.good_steps);
   fprintf(stderr, "tdv run: wrote %s/{scene.ini,series.csv,final.mesh%s%s}\n", rf.dir,
-          sc.events ? ",events.csv" : "", sc.pictures ? ",first.png,final.png" : "");
+          sc.events ? ",events.csv" : "", sc.pictures ? ",first.png,final.png,series.png" : "");
   return TDV_EXIT_OK;
 }

@@ -87,6 +87,7 @@ typedef struct tdv_scene {
   /* [output] */
   int pictures;        /* write first.png / final.png (1) or not (0) */
   int events;          /* write events.csv, one row per T1 (1) or not (0) */
+  int frames;          /* K > 0: frames/frame_<i>.png every K output rows (0: none) */
 
   const char *path;    /* the file it was loaded from (labels messages) */
 } tdv_scene;

@@ -93,6 +93,8 @@ static const tdv_ini_key keys[] = {
      "1: write first.png and final.png"},
     {"output", "events", TDV_INI_INT, OFF(events), 0, 1, NULL, 0,
      "1: write events.csv, one row per T1 flip (tdv_events.h)"},
+    {"output", "frames", TDV_INI_INT, OFF(frames), 0, 1000000000, NULL, 0,
+     "K > 0: a picture every K output rows in frames/, and movie.mp4 where ffmpeg is installed"},
 };
 
 static const tdv_ini_schema schema = {sections, sizeof sections / sizeof sections[0], keys,
@@ -134,6 +136,7 @@ tdv_scene tdv_scene_default(void) {
   sc.source_angle = 0;
   sc.pictures = 1;
   sc.events = 0;
+  sc.frames = 0;
   sc.path = "(defaults)";
   return sc;
 }
