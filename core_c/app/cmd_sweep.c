@@ -1,7 +1,8 @@
 /*
  * cmd_sweep.c -- `tdv sweep SWEEP --out DIR [--engine local|slurm] [--jobs
  * N] [--no-wait]`: every run of a sweep file (tdv_sweep.h) into
- * DIR/runs/<run>/, then DIR/summary.csv, one row per run.
+ * DIR/runs/<run>/, then DIR/summary.csv, one row per run, and DIR/sweep.ini,
+ * the sweep file as given (what `tdv report DIR` reads its [report] from).
  *
  * Each run's folder says where it is: DIR/runs/<run>/status (written by
  * `tdv run`) reads "0 ..." for a finished run, "3 ..." for a stopped one
@@ -212,6 +213,39 @@ void sweep_task_argv(const sweep_task *t, const char *exe, char *scene, char *ar
   argv[5] = NULL;
 }
 
+/* The sweep file, byte for byte, into DIR/sweep.ini. */
+static int copy_sweep_file(const char *file, const char *out) {
+  char path[SWEEP_PATH_MAX + 32], buf[4096];
+  tdv_file_atomic af;
+  tdv_err err = {0};
+  size_t n;
+  int ok = 1;
+  FILE *in = fopen(file, "rb");
+  if (!in) {
+    fprintf(stderr, "tdv sweep: cannot open %s: %s\n", file, strerror(errno));
+    return TDV_EXIT_FAILED;
+  }
+  snprintf(path, sizeof path, "%s/sweep.ini", out);
+  if (tdv_file_atomic_open(&af, path, &err) != TDV_OK) {
+    fclose(in);
+    tdv_app_report("sweep", err.code, &err);
+    return TDV_EXIT_FAILED;
+  }
+  while (ok && (n = fread(buf, 1, sizeof buf, in)) > 0) ok = fwrite(buf, 1, n, af.fp) == n;
+  ok = ok && !ferror(in);
+  fclose(in);
+  if (!ok) {
+    tdv_file_atomic_discard(&af);
+    fprintf(stderr, "tdv sweep: cannot copy %s to %s\n", file, path);
+    return TDV_EXIT_FAILED;
+  }
+  if (tdv_file_atomic_commit(&af, &err) != TDV_OK) {
+    tdv_app_report("sweep", err.code, &err);
+    return TDV_EXIT_FAILED;
+  }
+  return 0;
+}
+
 /* Failed runs named on stderr, at most. */
 #define SWEEP_LISTED 20
 
@@ -315,6 +349,7 @@ int tdv_cmd_sweep(int argc, char **argv) {
     out = a.no_wait ? SUBMITTED : sweep_slurm_wait(jobid, tty) ? STOPPED : DONE;
   }
   if (out == DONE) rc = plan(sw, a.out, tasks, &n);
+  if (out == DONE && rc == 0) rc = copy_sweep_file(a.file, a.out);
   if (out == DONE && rc == 0) {
     int resumed = 0;
     for (int i = 0; i < n; i++) resumed += tasks[i].resume;

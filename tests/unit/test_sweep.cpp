@@ -191,6 +191,55 @@ TEST_CASE("sweep: bad files are TDV_EPARSE naming file:line and key", "[unit][sw
   CHECK(err.code == TDV_EIO);
 }
 
+TEST_CASE("sweep: the report section, its defaults and its errors", "[unit][sweep]") {
+  tdv_err err{};
+  sweep_ptr sw = load(write("noreport.ini", kScene + "[sweep]\ninitial.shear = 0.1, 0.2\n"), &err);
+  REQUIRE(sw);
+  const tdv_sweep_report *r = tdv_sweep_report_opts(sw.get());
+  CHECK(r->present == 0);
+  CHECK(r->window_start == 2.25); // the reference's steps 450-490 at dt 0.005
+  CHECK(r->window_end == 2.45);
+  CHECK(r->fit_start == 0.5); // fig:tension-source C
+  CHECK(r->fit_end == 1.5);
+  sw = load(write("report.ini", kScene + "[report]\nkind = source\nwindow_start = 0.3\n"
+                                "window_end = 0.5\n[sweep]\nsource.strength = 0, 0.1\n"),
+            &err);
+  REQUIRE(sw);
+  r = tdv_sweep_report_opts(sw.get());
+  CHECK(r->present == 1);
+  CHECK(r->kind == TDV_REPORT_SOURCE);
+  CHECK(std::string(r->x) == "source.strength"); // the source kind's default x
+  CHECK(r->window_start == 0.3);
+  CHECK(r->window_end == 0.5);
+  CHECK(tdv_sweep_axis_of(sw.get(), "source.strength") == 0);
+  CHECK(tdv_sweep_axis_of(sw.get(), "initial.rho") == -1);
+  CHECK(tdv_sweep_points(sw.get()) == 2); // [report] lines are not scene or axis lines
+  struct bad_case {
+    const char *name, *report, *where, *what;
+  } cases[] = {
+      {"kind", "kind = phase", ":10: [report] kind", "'phase' is not one of"},
+      {"no_kind", "window_start = 1", "[report] kind is required", ""},
+      {"window", "kind = traces\nwindow_start = 2\nwindow_end = 1", ":12: [report] window_end",
+       "is not after window_start 2"},
+      {"fit", "kind = source\nfit_end = 0.1", ":11: [report] fit_end", "is not after fit_start 0.5"},
+      {"x", "kind = isogonal", ":10: [report] x", "'(none)' is not an axis"},
+      {"x_unknown", "kind = source\nx = initial.rho", ":11: [report] x",
+       "'initial.rho' is not an axis"},
+      {"unknown", "kind = traces\nwindow = 2", ":11: unknown key 'window' in [report]", ""},
+  };
+  for (const bad_case &c : cases) {
+    INFO(c.name);
+    const std::string path = write(std::string("bad_report_") + c.name + ".ini",
+                                   kScene + "[report]\n" + c.report +
+                                       "\n[sweep]\nsource.strength = 0, 0.1\n");
+    sw = load(path, &err);
+    CHECK(!sw);
+    CHECK(err.code == TDV_EPARSE);
+    CHECK(std::string(err.msg).find(c.where) != std::string::npos);
+    CHECK(std::string(err.msg).find(c.what) != std::string::npos);
+  }
+}
+
 TEST_CASE("sweep: a point whose values pass their keys but not the scene is invalid, not bad",
           "[unit][sweep]") {
   tdv_err err{};

@@ -28,6 +28,18 @@
  * [slurm] keys: time (sbatch --time, default 01:00:00), mem (--mem, 1G),
  * cpus_per_task (--cpus-per-task, 1), options (more sbatch options,
  * blank-separated, default none).
+ *
+ * [report] keys (the figure `tdv report` makes of the finished sweep):
+ *   kind = total_strain | traces | source | isogonal   (required)
+ *   window_start, window_end   the measurement window in tau (default
+ *                              2.25, 2.45: the reference's rows at steps
+ *                              450-490 of a 500-step run)
+ *   fit_start, fit_end         the strain-rate fit in tau (default 0.5, 1.5:
+ *                              fig:tension-source C)
+ *   x = SECTION.KEY            the axis on the figure's x (source: default
+ *                              source.strength; isogonal: required)
+ * A window that ends before it starts, or an x that is not an axis, is
+ * TDV_EPARSE with file:line and key.
  */
 #ifndef TDV_SWEEP_H
 #define TDV_SWEEP_H
@@ -37,6 +49,7 @@
 #include "tdv_scene.h"
 
 #define TDV_SWEEP_MAX_AXES 16
+#define TDV_SWEEP_KEY_MAX 200 /* bytes of an axis key "SECTION.KEY" with its NUL */
 
 typedef struct tdv_sweep tdv_sweep;
 
@@ -47,6 +60,18 @@ typedef struct tdv_sweep_slurm {
   int cpus_per_task;
   char options[512];
 } tdv_sweep_slurm;
+
+/** The figure kinds of [report] kind. */
+enum { TDV_REPORT_TOTAL_STRAIN = 0, TDV_REPORT_TRACES, TDV_REPORT_SOURCE, TDV_REPORT_ISOGONAL };
+
+/** The [report] section (present = 0: none). */
+typedef struct tdv_sweep_report {
+  int present;
+  int kind;                       /* TDV_REPORT_* */
+  double window_start, window_end; /* tau */
+  double fit_start, fit_end;       /* tau */
+  char x[TDV_SWEEP_KEY_MAX];       /* "" or an axis key */
+} tdv_sweep_report;
 
 /** One run of a sweep. */
 typedef struct tdv_sweep_run {
@@ -87,10 +112,12 @@ int tdv_sweep_runs(const tdv_sweep *sw);
 int tdv_sweep_axes(const tdv_sweep *sw);
 const char *tdv_sweep_axis_key(const tdv_sweep *sw, int a);
 
-/** The late-window fraction, the [slurm] section (defaults when absent),
- *  the file's path. */
+/** The late-window fraction, the [slurm] and [report] sections (defaults
+ *  when absent), the file's path; the index of the axis named key, or -1. */
 double tdv_sweep_late(const tdv_sweep *sw);
 const tdv_sweep_slurm *tdv_sweep_slurm_opts(const tdv_sweep *sw);
+const tdv_sweep_report *tdv_sweep_report_opts(const tdv_sweep *sw);
+int tdv_sweep_axis_of(const tdv_sweep *sw, const char *key);
 const char *tdv_sweep_path(const tdv_sweep *sw);
 
 /** Run i (0 <= i < runs) into *run: its names, seed, axis values and

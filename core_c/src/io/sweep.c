@@ -1,10 +1,10 @@
 /*
  * sweep.c -- the sweep file (tdv_sweep.h): a run scene with a [sweep]
- * section of axes and an optional [slurm] section, and the runs of its
- * grid.  The file is split by lines into its three parts, each keeping
- * every line number (the other parts' lines blanked): the scene part is
- * read by the scene's own schema, [slurm] by a small schema, and [sweep],
- * whose keys are scene keys, here.  Every axis value is checked against
+ * section of axes and optional [slurm] and [report] sections, and the runs
+ * of its grid.  The file is split by lines into its four parts, each
+ * keeping every line number (the other parts' lines blanked): the scene
+ * part is read by the scene's own schema, [slurm] and [report] by small
+ * schemas, and [sweep], whose keys are scene keys, here.  Every axis value is checked against
  * its key when the file is loaded, so a run's scene can only fail the
  * scene's combination checks.
  */
@@ -38,6 +38,7 @@ struct tdv_sweep {
   const char *path;
   tdv_scene base;
   tdv_sweep_slurm slurm;
+  tdv_sweep_report report;
   axis axes[TDV_SWEEP_MAX_AXES];
   int naxes;
   int replicates, zip_line, late_line, replicates_line;
@@ -96,24 +97,30 @@ static const char *header_of(const char *line, size_t n, char *name, size_t cap)
   return name;
 }
 
-/* Split text into the scene part, the [slurm] part (same lines, the others
-   blanked) and calls of on_sweep for each line inside [sweep]. */
+/* Split text into the scene part, the [slurm] and [report] parts (same
+   lines, the others blanked) and calls of on_sweep for each line inside
+   [sweep]. */
 typedef tdv_status (*sweep_line_fn)(tdv_sweep *sw, const char *line, size_t n, int lineno,
                                     tdv_err *err);
 
-static tdv_status split(tdv_sweep *sw, char *text, char *slurm, sweep_line_fn on_sweep,
-                        tdv_err *err) {
+static tdv_status split(tdv_sweep *sw, char *text, char *slurm, char *report,
+                        sweep_line_fn on_sweep, tdv_err *err) {
   char *p = text, name[64];
   int lineno = 1;
-  enum { SCENE, SWEEP, SLURM } part = SCENE;
+  enum { SCENE, SWEEP, SLURM, REPORT } part = SCENE;
   for (; *p; lineno++) {
     char *nl = strchr(p, '\n');
     size_t n = nl ? (size_t)(nl - p) : strlen(p);
     const char *h = header_of(p, n, name, sizeof name);
-    if (h) part = !strcmp(h, "sweep") ? SWEEP : !strcmp(h, "slurm") ? SLURM : SCENE;
+    if (h)
+      part = !strcmp(h, "sweep")    ? SWEEP
+             : !strcmp(h, "slurm")  ? SLURM
+             : !strcmp(h, "report") ? REPORT
+                                    : SCENE;
     if (part != SCENE) {
       tdv_status st = TDV_OK;
       if (part == SLURM) memcpy(slurm + (p - text), p, n);
+      else if (part == REPORT) memcpy(report + (p - text), p, n);
       else if (!h) st = on_sweep(sw, p, n, lineno, err);
       if (st != TDV_OK) return st;
       memset(p, ' ', n); /* keeps the line, blank, in the scene part */
@@ -234,6 +241,13 @@ static tdv_status plain_int(tdv_sweep *sw, int line, const char *key, const char
   return TDV_OK;
 }
 
+/* The axis index of key, or -1. */
+static int axis_index(const tdv_sweep *sw, const char *key) {
+  for (int i = 0; i < sw->naxes; i++)
+    if (!strcmp(sw->axes[i].key, key)) return i;
+  return -1;
+}
+
 static tdv_status on_sweep_line(tdv_sweep *sw, const char *line, size_t n, int lineno,
                                 tdv_err *err) {
   const char *b, *e, *eq, *kb, *ke, *vb, *ve;
@@ -275,8 +289,7 @@ static tdv_status on_sweep_line(tdv_sweep *sw, const char *line, size_t n, int l
   if (!scene_key(key))
     return bad(sw, lineno, key, strchr(key, '.') ? "not a key of the run scene"
                                                  : "unknown key (axes are SECTION.KEY)", err);
-  for (int i = 0; i < sw->naxes; i++)
-    if (!strcmp(sw->axes[i].key, key)) return bad(sw, lineno, key, "axis given twice", err);
+  if (axis_index(sw, key) >= 0) return bad(sw, lineno, key, "axis given twice", err);
   if (sw->naxes == TDV_SWEEP_MAX_AXES) return bad(sw, lineno, key, "too many axes", err);
   {
     axis *a = &sw->axes[sw->naxes++];
@@ -346,6 +359,51 @@ static const tdv_ini_key slurm_keys[] = {
 static const tdv_ini_schema slurm_schema = {slurm_sections, 1, slurm_keys,
                                             sizeof slurm_keys / sizeof slurm_keys[0]};
 
+/* ---- [report] ---- */
+
+#define REPORT_OFF(field) offsetof(tdv_sweep_report, field)
+static const char *const report_kinds[] = {"total_strain", "traces", "source", "isogonal", NULL};
+static const tdv_ini_section report_sections[] = {
+    {"report", REPORT_OFF(present), "the figure `tdv report` makes of the finished sweep"}};
+static const tdv_ini_key report_keys[] = {
+    {"report", "kind", TDV_INI_CHOICE, REPORT_OFF(kind), 0, 0, report_kinds, TDV_INI_REQUIRED,
+     "total_strain | traces | source | isogonal"},
+    {"report", "window_start", TDV_INI_DOUBLE, REPORT_OFF(window_start), 0, 1e6, NULL, 0,
+     "measurement window from, tau"},
+    {"report", "window_end", TDV_INI_DOUBLE, REPORT_OFF(window_end), 0, 1e6, NULL, 0,
+     "measurement window to, tau"},
+    {"report", "fit_start", TDV_INI_DOUBLE, REPORT_OFF(fit_start), 0, 1e6, NULL, 0,
+     "strain-rate fit from, tau"},
+    {"report", "fit_end", TDV_INI_DOUBLE, REPORT_OFF(fit_end), 0, 1e6, NULL, 0,
+     "strain-rate fit to, tau"},
+    {"report", "x", TDV_INI_STRING, REPORT_OFF(x), 0, TDV_SWEEP_KEY_MAX, NULL, 0,
+     "the axis on the figure's x (source, isogonal)"},
+};
+static const tdv_ini_schema report_schema = {report_sections, 1, report_keys,
+                                             sizeof report_keys / sizeof report_keys[0]};
+
+/* [report] read from its part of the text: the windows ordered, and x an
+   axis of the sweep where the kind plots against one. */
+static tdv_status read_report(tdv_sweep *sw, const char *report, tdv_err *err) {
+  int lines[sizeof report_keys / sizeof report_keys[0]] = {0};
+  tdv_sweep_report *r = &sw->report;
+  tdv_status st = tdv_ini_load_string(report, sw->path, &report_schema, r, lines, err);
+  if (st != TDV_OK || !r->present) return st;
+  if (!(r->window_start < r->window_end))
+    return TDV_FAIL(err, TDV_EPARSE, "sweep %s:%d: [report] window_end: %g is not after "
+                    "window_start %g", sw->path, lines[2] ? lines[2] : lines[0], r->window_end,
+                    r->window_start);
+  if (!(r->fit_start < r->fit_end))
+    return TDV_FAIL(err, TDV_EPARSE, "sweep %s:%d: [report] fit_end: %g is not after "
+                    "fit_start %g", sw->path, lines[4] ? lines[4] : lines[0], r->fit_end,
+                    r->fit_start);
+  if (r->kind == TDV_REPORT_SOURCE && !r->x[0]) snprintf(r->x, sizeof r->x, "source.strength");
+  if ((r->kind == TDV_REPORT_SOURCE || r->kind == TDV_REPORT_ISOGONAL) && axis_index(sw, r->x) < 0)
+    return TDV_FAIL(err, TDV_EPARSE, "sweep %s:%d: [report] x: '%s' is not an axis of this sweep",
+                    sw->path, lines[5] ? lines[5] : lines[0], r->x[0] ? r->x : "(none)");
+  return TDV_OK;
+}
+
 /* ---- loading ---- */
 
 int tdv_sweep_is_sweep_file(const char *path) {
@@ -387,7 +445,7 @@ static tdv_status count_points(tdv_sweep *sw, tdv_err *err) {
 tdv_sweep *tdv_sweep_parse(const char *text, const char *name, tdv_err *err) {
   tdv_sweep *sw = tdvi_calloc(1, sizeof *sw, "sweep", err);
   const size_t n = text ? strlen(text) : 0;
-  char *copy = NULL, *slurm = NULL;
+  char *copy = NULL, *slurm = NULL, *report = NULL;
   tdv_status st = sw ? TDV_OK : TDV_ENOMEM;
   if (st == TDV_OK && (!text || !name)) st = TDV_FAIL(err, TDV_EINVAL, "sweep: NULL text or name");
   if (st == TDV_OK) {
@@ -398,17 +456,22 @@ tdv_sweep *tdv_sweep_parse(const char *text, const char *name, tdv_err *err) {
     snprintf(sw->slurm.time, sizeof sw->slurm.time, "01:00:00");
     snprintf(sw->slurm.mem, sizeof sw->slurm.mem, "1G");
     sw->slurm.cpus_per_task = 1;
+    sw->report.window_start = 2.25; /* the reference's steps 450-490 at dt = 0.005 */
+    sw->report.window_end = 2.45;
+    sw->report.fit_start = 0.5; /* fig:tension-source C: t = 0.5-1.5 */
+    sw->report.fit_end = 1.5;
     copy = tdvi_calloc(n + 1, 1, "sweep text", err);
     slurm = tdvi_calloc(n + 1, 1, "sweep text", err);
-    if (!copy || !slurm) st = TDV_ENOMEM;
+    report = tdvi_calloc(n + 1, 1, "sweep text", err);
+    if (!copy || !slurm || !report) st = TDV_ENOMEM;
     else {
       memcpy(copy, text, n);
-      for (size_t i = 0; i < n; i++) slurm[i] = text[i] == '\n' ? '\n' : ' ';
+      for (size_t i = 0; i < n; i++) slurm[i] = report[i] = text[i] == '\n' ? '\n' : ' ';
     }
   }
   /* [sweep] lines first: a bad axis is named even when the scene part has
      errors of its own further down. */
-  if (st == TDV_OK) st = split(sw, copy, slurm, on_sweep_line, err);
+  if (st == TDV_OK) st = split(sw, copy, slurm, report, on_sweep_line, err);
   if (st == TDV_OK) st = tdv_ini_load_string(copy, name, tdv_scene_schema(), &sw->base, NULL, err);
   if (st == TDV_OK) st = tdv_ini_load_string(slurm, name, &slurm_schema, &sw->slurm, NULL, err);
   if (st == TDV_OK) {
@@ -417,8 +480,10 @@ tdv_sweep *tdv_sweep_parse(const char *text, const char *name, tdv_err *err) {
   }
   if (st == TDV_OK && sw->zip_line) st = read_zip(sw, text, err);
   if (st == TDV_OK) st = count_points(sw, err);
+  if (st == TDV_OK) st = read_report(sw, report, err);
   free(copy);
   free(slurm);
+  free(report);
   if (st != TDV_OK) {
     tdv_sweep_free(sw);
     return NULL;
@@ -447,6 +512,8 @@ int tdv_sweep_axes(const tdv_sweep *sw) { return sw->naxes; }
 const char *tdv_sweep_axis_key(const tdv_sweep *sw, int a) { return sw->axes[a].key; }
 double tdv_sweep_late(const tdv_sweep *sw) { return sw->late; }
 const tdv_sweep_slurm *tdv_sweep_slurm_opts(const tdv_sweep *sw) { return &sw->slurm; }
+const tdv_sweep_report *tdv_sweep_report_opts(const tdv_sweep *sw) { return &sw->report; }
+int tdv_sweep_axis_of(const tdv_sweep *sw, const char *key) { return axis_index(sw, key); }
 const char *tdv_sweep_path(const tdv_sweep *sw) { return sw->path; }
 
 /* The value index of every axis at point p: groups in file order, the
