@@ -5,8 +5,8 @@
 #   tdv_core       the tension triangulation: mesh and geometry (src/mesh),
 #                  dynamics (src/dynamics), initial conditions (src/init), file
 #                  formats, pictures and sweep files (src/io), hand-built cases
-#                  (src/cases); links tdv_meanfield for the sweep summary's
-#                  eq:total-CE
+#                  (src/cases), the reports of finished sweeps (src/report);
+#                  links tdv_meanfield for eq:total-CE and the reports' models
 #   tdv_geom_cgal  the geometry table filled from the CGAL bridge (geom_cgal/)
 #   tdv_oracle     exact GMP-rational predicate signs (oracle/): tests, bench
 #   tdv_bench      the benchmarks of `tdv bench` (bench/)
@@ -36,7 +36,7 @@ target_include_directories(tdv_meanfield PRIVATE ${TDV_INTERNAL_INCLUDES})
 target_compile_options(tdv_meanfield PRIVATE ${TDV_WARNINGS})
 target_link_libraries(tdv_meanfield PUBLIC tdv_common PkgConfig::GSL)
 
-set(TDV_CORE_LAYERS mesh dynamics init io cases)
+set(TDV_CORE_LAYERS mesh dynamics init io cases report)
 set(TDV_CORE_SOURCES "")
 foreach(layer ${TDV_CORE_LAYERS})
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/*.c)

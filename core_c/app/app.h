@@ -26,6 +26,7 @@ int tdv_cmd_ltc(int argc, char **argv);
 int tdv_cmd_case(int argc, char **argv);
 int tdv_cmd_bench(int argc, char **argv);
 int tdv_cmd_sweep(int argc, char **argv);
+int tdv_cmd_report(int argc, char **argv);
 
 /** Exit code for a status: input errors (EPARSE, EINVAL, EIO while reading
  *  input) are 2, everything else that failed is 1.  reading_input says

@@ -31,6 +31,9 @@ static const command commands[] = {
      "tdv sweep SWEEP --out DIR [--engine local|slurm] [--jobs N] [--no-wait]\n"
      "                                                         every run of a sweep file; "
      "DIR/summary.csv\n"},
+    {"report", tdv_cmd_report,
+     "tdv report SWEEPDIR --out DIR                            the figure a sweep declares: "
+     "CSV, PNG, report.md\n"},
     {"meanfield", tdv_cmd_meanfield,
      "tdv meanfield SCENE [--out DIR] [--set ...] [--from-run RUNDIR]\n"
      "                                                         mean-field model; writes DIR\n"},
