@@ -9,6 +9,9 @@
  * refuses to start from a build of uncommitted sources (a "-dirty" or
  * unknown revision: bench/ must be reproducible from a commit) unless
  * --allow-dirty, which marks RESULTS.md as not reproducible.
+ * `tdv bench --trade [--quick] [--scene FILE] --out DIR` runs only the
+ * speed/accuracy trade of a scene (default cases/default.ini;
+ * bench_trade.c): DIR/trade.csv, trade_order.csv, trade.png, trade.md.
  */
 #include <stdio.h>
 #include <string.h>
@@ -18,15 +21,20 @@
 #include "bench_predicates.h"
 #include "bench_report.h"
 #include "bench_steps.h"
+#include "bench_trade.h"
 #include "tdv/tdv_version.h"
 
 int tdv_cmd_bench(int argc, char **argv) {
-  const char *out = "bench";
+  const char *out = "bench", *scene = NULL;
   tdv_err err = {0};
-  int i, quick = 0, allow_dirty = 0, rc;
+  int i, quick = 0, allow_dirty = 0, trade = 0, rc;
   for (i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--quick")) {
       quick = 1;
+    } else if (!strcmp(argv[i], "--trade")) {
+      trade = 1;
+    } else if (!strcmp(argv[i], "--scene") && i + 1 < argc) {
+      scene = argv[++i];
     } else if (!strcmp(argv[i], "--allow-dirty")) {
       allow_dirty = 1;
     } else if (!strcmp(argv[i], "--out") && i + 1 < argc) {
@@ -37,6 +45,7 @@ int tdv_cmd_bench(int argc, char **argv) {
       return tdv_app_usage("bench", what);
     }
   }
+  if (scene && !trade) return tdv_app_usage("bench", "--scene needs --trade");
   if (!quick && !allow_dirty && !tdv_bench_revision_committed(tdv_revision())) {
     fprintf(stderr,
             "tdv bench: this build is of revision '%s', not of a commit: results must be "
@@ -48,6 +57,12 @@ int tdv_cmd_bench(int argc, char **argv) {
   if (tdv_app_mkdir(out, &err) != TDV_OK) {
     tdv_app_report("bench", TDV_EIO, &err);
     return TDV_EXIT_FAILED;
+  }
+  if (trade) {
+    rc = tdv_bench_trade(out, scene, quick);
+    if (rc) return rc == 2 ? TDV_EXIT_USAGE : TDV_EXIT_FAILED;
+    fprintf(stderr, "tdv bench: wrote %s/trade.csv, trade_order.csv, trade.png, trade.md\n", out);
+    return TDV_EXIT_OK;
   }
   fprintf(stderr, "tdv bench: predicates and constructions\n");
   rc = tdv_bench_predicates(out, quick);

@@ -51,7 +51,9 @@ static const command commands[] = {
      "T1 stage each), a table\n"},
     {"bench", tdv_cmd_bench,
      "tdv bench [--quick] [--allow-dirty] [--out DIR]          speed/accuracy benchmarks "
-     "(default DIR bench)\n"},
+     "(default DIR bench)\n"
+     "tdv bench --trade [--quick] [--scene FILE] [--out DIR]   the speed/accuracy trade of a "
+     "scene: trade.csv, trade.png\n"},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

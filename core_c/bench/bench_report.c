@@ -73,7 +73,7 @@ static void md_cell(FILE *out, const char *s) {
     fprintf(out, " %s |", s);
 }
 
-static void md_table(FILE *out, const char *dir, const char *name, const char *caption) {
+void tdv_bench_md_table(FILE *out, const char *dir, const char *name, const char *caption) {
   char path[1200];
   csv_table t;
   int r, c;
@@ -212,11 +212,13 @@ int tdv_bench_report(const char *dir, const char *revision) {
                "times of one core; `wrong` counts sign disagreements with an exact rational "
                "(GMP) oracle on the same inputs.\n",
           dir, revision, tdv_version());
-  md_table(out, dir, "predicates.csv", "Predicates: cost and wrong signs");
-  md_table(out, dir, "constructions.csv", "Circumcentres: error in ulps");
+  tdv_bench_md_table(out, dir, "predicates.csv", "Predicates: cost and wrong signs");
+  tdv_bench_md_table(out, dir, "constructions.csv", "Circumcentres: error in ulps");
   if (plotted) fprintf(out, "\n![in-circle cost against degeneracy](degeneracy.png)\n");
-  md_table(out, dir, "steps.csv", "Whole time steps (exact geometry unless mode says naive)");
-  md_table(out, dir, "divergence.csv", "Naive against exact geometry on the default scene");
-  md_table(out, dir, "meanfield.csv", "Mean-field model");
+  tdv_bench_md_table(out, dir, "steps.csv",
+                     "Whole time steps (exact geometry unless mode says naive)");
+  tdv_bench_md_table(out, dir, "divergence.csv",
+                     "Naive against exact geometry on the default scene");
+  tdv_bench_md_table(out, dir, "meanfield.csv", "Mean-field model");
   return fclose(out) != 0;
 }

@@ -20,33 +20,16 @@
 extern "C" {
 #include "bench_predicates.h"
 }
+#include "program.h"
 
 namespace {
 
 using row = std::vector<std::string>;
-
-std::vector<std::string> split(const std::string &line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) out.push_back(cell);
-  return out;
-}
-
-// The header line and the rows of a CSV file.
-struct csv {
-  std::string header;
-  std::vector<row> rows;
-};
+using csv = tdvt::csv_text;
 
 csv read_csv(const std::string &path) {
-  csv c;
-  std::ifstream in(path);
-  REQUIRE(in.good());
-  std::getline(in, c.header);
-  std::string line;
-  while (std::getline(in, line))
-    if (!line.empty()) c.rows.push_back(split(line));
+  csv c = tdvt::read_csv_text(path);
+  REQUIRE(!c.header.empty());
   return c;
 }
 

@@ -62,4 +62,20 @@ long count_lines(const std::string &path) {
   return n;
 }
 
+csv_text read_csv_text(const std::string &path) {
+  csv_text c;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, c.header);
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    c.rows.push_back(cells);
+  }
+  return c;
+}
+
 } // namespace tdvt

@@ -39,6 +39,14 @@ int wait_exit(int pid);
 /** Lines of the file at path that end with a newline (0 when unreadable). */
 long count_lines(const std::string &path);
 
+/** A CSV file as text: its first line and its other non-empty lines split
+ *  at commas (a file that cannot be read gives an empty header). */
+struct csv_text {
+  std::string header;
+  std::vector<std::vector<std::string>> rows;
+};
+csv_text read_csv_text(const std::string &path);
+
 } // namespace tdvt
 
 #endif /* TDVT_PROGRAM_H */
