@@ -53,7 +53,7 @@ static const command commands[] = {
      "tdv bench [--quick] [--allow-dirty] [--out DIR]          speed/accuracy benchmarks "
      "(default DIR bench)\n"
      "tdv bench --trade [--quick] [--scene FILE] [--out DIR]   the speed/accuracy trade of a "
-     "scene: trade.csv, trade.png\n"},
+     "scene (default cases/default.ini)\n"},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 
