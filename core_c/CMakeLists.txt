@@ -77,7 +77,7 @@ add_library(tdv_bench STATIC ${TDV_BENCH_SOURCES})
 target_include_directories(tdv_bench PUBLIC bench)
 target_compile_options(tdv_bench PRIVATE ${TDV_WARNINGS})
 target_link_libraries(tdv_bench PUBLIC tdv_app_support tdv_geom_cgal tdv_oracle tdv_core
-                      tdv_meanfield)
+                      tdv_meanfield PRIVATE tdvcg)
 
 # The command-line program: app/tdv.c dispatches to app/cmd_<name>.c.  tdv.c
 # is the only caller of exit().

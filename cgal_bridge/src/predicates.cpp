@@ -115,6 +115,18 @@ int tdvcg_incircle(const double a[2], const double b[2], const double c[2],
   return s != 0 ? s : incircle_exact(a, b, c, d);
 }
 
+/* CGAL's Epick predicates alone (its own static and interval filters, no
+ * filter.hpp in front): what the filter is measured against. */
+int tdvcg_orient2d_cgal(const double a[2], const double b[2],
+                        const double c[2]) noexcept {
+  return orient2d_exact(a, b, c);
+}
+
+int tdvcg_incircle_cgal(const double a[2], const double b[2], const double c[2],
+                        const double d[2]) noexcept {
+  return incircle_exact(a, b, c, d);
+}
+
 /* Shewchuk's orient2dfast: c as origin, one 2x2 determinant. */
 int tdvcg_orient2d_naive(const double a[2], const double b[2],
                          const double c[2]) noexcept {

@@ -12,6 +12,8 @@
  * `tdv bench --trade [--quick] [--scene FILE] --out DIR` runs only the
  * speed/accuracy trade of a scene (default cases/default.ini;
  * bench_trade.c): DIR/trade.csv, trade_order.csv, trade.png, trade.md.
+ * `--solvers` runs only the solver comparison (bench_solvers.c):
+ * DIR/solvers.csv, which a full run also writes.
  */
 #include <stdio.h>
 #include <string.h>
@@ -20,6 +22,7 @@
 #include "bench_meanfield.h"
 #include "bench_predicates.h"
 #include "bench_report.h"
+#include "bench_solvers.h"
 #include "bench_steps.h"
 #include "bench_trade.h"
 #include "tdv/tdv_version.h"
@@ -27,10 +30,12 @@
 int tdv_cmd_bench(int argc, char **argv) {
   const char *out = "bench", *scene = NULL;
   tdv_err err = {0};
-  int i, quick = 0, allow_dirty = 0, trade = 0, rc;
+  int i, quick = 0, allow_dirty = 0, trade = 0, solvers = 0, rc;
   for (i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--quick")) {
       quick = 1;
+    } else if (!strcmp(argv[i], "--solvers")) {
+      solvers = 1;
     } else if (!strcmp(argv[i], "--trade")) {
       trade = 1;
     } else if (!strcmp(argv[i], "--scene") && i + 1 < argc) {
@@ -58,6 +63,12 @@ int tdv_cmd_bench(int argc, char **argv) {
     tdv_app_report("bench", TDV_EIO, &err);
     return TDV_EXIT_FAILED;
   }
+  if (solvers) {
+    rc = tdv_bench_solvers(out, quick);
+    if (rc) return TDV_EXIT_FAILED;
+    fprintf(stderr, "tdv bench: wrote %s/solvers.csv\n", out);
+    return TDV_EXIT_OK;
+  }
   if (trade) {
     rc = tdv_bench_trade(out, scene, quick);
     if (rc) return rc == 2 ? TDV_EXIT_USAGE : TDV_EXIT_FAILED;
@@ -71,6 +82,10 @@ int tdv_cmd_bench(int argc, char **argv) {
     rc = tdv_bench_meanfield(out, quick);
   }
   if (!rc) rc = tdv_bench_steps(out, quick);
+  if (!rc) {
+    fprintf(stderr, "tdv bench: the flattening's solver against the libraries'\n");
+    rc = tdv_bench_solvers(out, quick);
+  }
   if (!rc && !quick) rc = tdv_bench_report(out, tdv_revision());
   if (rc) return TDV_EXIT_FAILED;
   fprintf(stderr, "tdv bench: wrote %s/\n", out);

@@ -52,6 +52,8 @@ static const command commands[] = {
     {"bench", tdv_cmd_bench,
      "tdv bench [--quick] [--allow-dirty] [--out DIR]          speed/accuracy benchmarks "
      "(default DIR bench)\n"
+     "tdv bench --solvers [--quick] [--out DIR]                the flattening's solver against "
+     "library solvers\n"
      "tdv bench --trade [--quick] [--scene FILE] [--out DIR]   the speed/accuracy trade of a "
      "scene (default cases/default.ini)\n"},
 };

@@ -5,8 +5,10 @@
  * bench_predicates.h for the files and the protocol).
  *
  * Both modes are reached through the geometry table (tdv_geom_cgal), as a
- * run reaches them.  The truth is the GMP oracle, independent of CGAL.
- * Timing lives here, in app code, never in the library or the tests.
+ * run reaches them; filter.csv weighs the bridge's filter against CGAL's
+ * Epick predicates alone (tdvcg_orient2d_cgal, tdvcg_incircle_cgal, which
+ * this file reaches through the bridge's header).  The truth is the GMP
+ * oracle, independent of CGAL.  Timing lives here, in app code, never in the library or the tests.
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -26,6 +28,7 @@
 #include "oracle_gmp.h"
 #include "tdv/tdv_geom.h"
 #include "tdv/tdv_version.h"
+#include "tdvcg/tdvcg.h"
 
 /* Configurations generated, checked and timed together: 4096 in-circle
  * quadruples are 256 KiB, so a block stays in the L2 cache and the timing
@@ -293,8 +296,10 @@ static int open_table(const char *dir, const char *name, const char *header,
 
 static const char *const kMode[2] = {"naive", "exact"};
 
-static int write_predicates(const char *dir, const sizes *sz, const tdv_geom *tables[2],
-                            const block *b) {
+/* A table of signs (predicates.csv, filter.csv): both predicates on the
+   three kinds of inputs, the two tables named modes[2]. */
+static int write_signs(const char *dir, const char *name, const char *const modes[2],
+                       const sizes *sz, const tdv_geom *tables[2], const block *b) {
   static const char *const inputs[3] = {"random", "near_degenerate", "cocircular"};
   void (*const gens[2][3])(gsl_rng *, quad *) = {
       {gen_random, gen_near_line, gen_lattice_line},
@@ -304,8 +309,8 @@ static int write_predicates(const char *dir, const sizes *sz, const tdv_geom *ta
   gsl_rng *r;
   FILE *f;
   int pred, in, mode;
-  if (open_table(dir, "predicates.csv", "predicate,mode,inputs,calls,ns_per_call,wrong", path,
-                 &f, &r) != TDV_EXIT_OK)
+  if (open_table(dir, name, "predicate,mode,inputs,calls,ns_per_call,wrong", path, &f, &r) !=
+      TDV_EXIT_OK)
     return TDV_EXIT_FAILED;
   for (pred = 0; pred < 2; ++pred)
     for (in = 0; in < 3; ++in) {
@@ -316,7 +321,7 @@ static int write_predicates(const char *dir, const sizes *sz, const tdv_geom *ta
       for (blk = 0; blk < sz->blocks; ++blk)
         run_block(pred, gens[pred][in], -1, r, tables, b, sz->repeats, &t);
       for (mode = 0; mode < 2; ++mode)
-        fprintf(f, "%s,%s,%s,%ld,%.17g,%ld\n", preds[pred], kMode[mode], inputs[in], t.calls,
+        fprintf(f, "%s,%s,%s,%ld,%.17g,%ld\n", preds[pred], modes[mode], inputs[in], t.calls,
                 t.ns[mode] / (double)t.calls, t.wrong[mode]);
     }
   gsl_rng_free(r);
@@ -503,6 +508,11 @@ static int write_meta(const char *dir, const sizes *sz, int quick) {
         "magnitudes (sign 0)\n"
         "ns_per_call = nanoseconds per call\n"
         "wrong = calls whose sign differs from the oracle's\n"
+        "\n[filter.csv]\n"
+        "inputs = those of predicates.csv\n"
+        "filter = the exact table: the bridge's semi-static filter (filter.hpp), CGAL when "
+        "it abstains\n"
+        "cgal = CGAL's Epick predicates alone (their own static and interval filters)\n"
         "\n[constructions.csv]\n"
         "well_shaped = circumradius 0.25 to 1 about [1, 2]^2, every angle above 40 degrees\n"
         "skinny = apex 2^-10 to 2^-40 edge lengths above the midpoint of the edge\n"
@@ -518,20 +528,28 @@ static int write_meta(const char *dir, const sizes *sz, int quick) {
 
 int tdv_bench_predicates(const char *outdir, int quick) {
   const sizes *sz = quick ? &kQuick : &kFull;
-  tdv_geom naive, exact;
-  const tdv_geom *tables[2];
+  static const char *const filter_modes[2] = {"filter", "cgal"};
+  tdv_geom naive, exact, cgal;
+  const tdv_geom *tables[2], *filter_tables[2];
   block b;
   int status;
   tdv_geom_cgal(&naive, TDV_PREDICATES_NAIVE, TDV_CONSTRUCTIONS_DOUBLE);
   tdv_geom_cgal(&exact, TDV_PREDICATES_EXACT, TDV_CONSTRUCTIONS_EXACT);
   tables[0] = &naive;
   tables[1] = &exact;
+  cgal = exact;
+  cgal.orient2d = tdvcg_orient2d_cgal;
+  cgal.incircle = tdvcg_incircle_cgal;
+  filter_tables[0] = &exact;
+  filter_tables[1] = &cgal;
   b.q = malloc(sizeof *b.q * BLOCK);
   b.want = malloc(BLOCK);
   b.got = malloc(BLOCK);
   if (!b.q || !b.want || !b.got) status = fail("out of memory", NULL);
   else status = write_meta(outdir, sz, quick);
-  if (status == TDV_EXIT_OK) status = write_predicates(outdir, sz, tables, &b);
+  if (status == TDV_EXIT_OK) status = write_signs(outdir, "predicates.csv", kMode, sz, tables, &b);
+  if (status == TDV_EXIT_OK)
+    status = write_signs(outdir, "filter.csv", filter_modes, sz, filter_tables, &b);
   if (status == TDV_EXIT_OK) status = write_degeneracy(outdir, sz, tables, &b);
   if (status == TDV_EXIT_OK) status = write_constructions(outdir, sz, tables);
   free(b.q);

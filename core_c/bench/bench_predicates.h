@@ -15,13 +15,16 @@
  *   degeneracy.csv     k,perturbation,mode,calls,ns_per_call,wrong
  *       incircle on exactly co-circular quadruples with d moved radially by
  *       the relative amount perturbation = 2^-k, k = 0..52.
+ *   filter.csv         the columns of predicates.csv; mode filter (the exact
+ *       table: the bridge's semi-static filter, then CGAL) | cgal (CGAL's
+ *       Epick predicates alone); wrong is 0 for both.
  *   predicates.meta    revision, sizes, protocol, column meanings.
  * Every CSV: first line the column names, numbers %.17g, C locale.
  */
 #ifndef TDV_BENCH_PREDICATES_H
 #define TDV_BENCH_PREDICATES_H
 
-/** Run the benchmarks and write the four files into outdir.
+/** Run the benchmarks and write the five files into outdir.
  *  [in] outdir  an existing, writable folder.
  *  [in] quick   nonzero: 102400 calls per predicates.csv row (at least
  *               10^5), 8192 per degeneracy point, best of 5 repeats, and

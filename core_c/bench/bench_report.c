@@ -213,12 +213,16 @@ int tdv_bench_report(const char *dir, const char *revision) {
                "(GMP) oracle on the same inputs.\n",
           dir, revision, tdv_version());
   tdv_bench_md_table(out, dir, "predicates.csv", "Predicates: cost and wrong signs");
+  tdv_bench_md_table(out, dir, "filter.csv",
+                     "Exact predicates: the bridge's filter against CGAL's Epick alone");
   tdv_bench_md_table(out, dir, "constructions.csv", "Circumcentres: error in ulps");
   if (plotted) fprintf(out, "\n![in-circle cost against degeneracy](degeneracy.png)\n");
   tdv_bench_md_table(out, dir, "steps.csv",
                      "Whole time steps (exact geometry unless mode says naive)");
   tdv_bench_md_table(out, dir, "divergence.csv",
                      "Naive against exact geometry on the default scene");
+  tdv_bench_md_table(out, dir, "solvers.csv",
+                     "The flattening's systems: multigrid CG against library solvers");
   tdv_bench_md_table(out, dir, "meanfield.csv", "Mean-field model");
   return fclose(out) != 0;
 }

@@ -32,6 +32,9 @@ enum {
   TRADE_NGROUPS_PLOTTED = 7
 };
 
+/* The least order tdv_bench_trade_fit scans (its header says why). */
+#define TRADE_FIT_P_MIN 0.05
+
 #define TRADE_MAX_RUNS 64
 #define TRADE_MAX_ROWS 64
 

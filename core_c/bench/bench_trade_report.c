@@ -24,7 +24,7 @@ int tdv_bench_trade_fit(int n, const double *h, const double *err, double h_ref,
   *p = *c = *rms = NAN;
   for (i = 0; i < n; i++) m += h[i] > h_ref && err[i] > 0 && isfinite(err[i]);
   if (m < 2) return m;
-  for (k = 50; k <= 4000; k++) {
+  for (k = (int)lround(TRADE_FIT_P_MIN * 1e3); k <= 4000; k++) {
     const double pp = 1e-3 * k;
     double logc = 0, ss = 0;
     for (i = 0; i < n; i++)
@@ -254,6 +254,21 @@ static int write_md(const trade_state *st, const char *outdir) {
           "over %d seeds divided by the mean, at the scene's setting.\n",
           st->nseeds);
   tdv_bench_md_table(out, outdir, "trade_order.csv", "Convergence in dt and spread between seeds");
+  fprintf(out, "\n");
+  for (q = 0; q < TRADE_NQ; q++) {
+    const trade_order *o = &st->order[q];
+    fprintf(out, "- %s: ", tdv_bench_trade_quantity[q]);
+    if (!(o->points >= 2))
+      fprintf(out, "too few nonzero errors to fit an order");
+    else if (o->p <= TRADE_FIT_P_MIN)
+      fprintf(out, "the errors do not fall as a power of dt (the fit ends at the scan's least "
+                   "order, %g)",
+              TRADE_FIT_P_MIN);
+    else
+      fprintf(out, "order %.2g in dt (RMS log residual %.2g)", o->p, o->rms);
+    fprintf(out, "; at the scene's dt the error is %.3g times the spread between seeds.\n",
+            o->err_scene_dt / o->spread);
+  }
   fprintf(out, "\n![error against cost](trade.png)\n");
   if (fclose(out) != 0) {
     fprintf(stderr, "tdv bench: cannot write %s\n", path);

@@ -5,7 +5,8 @@
 // round), every one scaled by 2^e from the subnormal range (2^-1040) to
 // overflow (2^+500, 2^+1000), and points of wildly mixed magnitudes -- a
 // sign the filter gives never differs from the GMP oracle's, and neither
-// does the bridge's.  At the ends of the range the filter abstains as its
+// does the bridge's, with the filter (tdvcg_orient2d, tdvcg_incircle) or
+// CGAL's Epick alone (the _cgal forms `tdv bench` weighs it against).  At the ends of the range the filter abstains as its
 // derivation says.  On random inputs it decides more than 99% of the calls,
 // so the exact predicates cost about as much as plain doubles.
 #include <catch2/catch.hpp>
@@ -186,6 +187,7 @@ void check_incircle(const Quad &q, Tally &t) {
   const int f = tdvcg_filter::incircle(q.p[0], q.p[1], q.p[2], q.p[3]);
   ++t.calls;
   t.bridge_wrong += tdvcg_incircle(q.p[0], q.p[1], q.p[2], q.p[3]) != truth;
+  t.bridge_wrong += tdvcg_incircle_cgal(q.p[0], q.p[1], q.p[2], q.p[3]) != truth;
   t.filter_decided += f != 0;
   t.filter_wrong += f != 0 && f != truth;
 }
@@ -195,6 +197,7 @@ void check_orient(const Quad &q, Tally &t) {
   const int f = tdvcg_filter::orient2d(q.p[0], q.p[1], q.p[2]);
   ++t.calls;
   t.bridge_wrong += tdvcg_orient2d(q.p[0], q.p[1], q.p[2]) != truth;
+  t.bridge_wrong += tdvcg_orient2d_cgal(q.p[0], q.p[1], q.p[2]) != truth;
   t.filter_decided += f != 0;
   t.filter_wrong += f != 0 && f != truth;
 }

@@ -620,3 +620,59 @@ TEST_CASE("geom table: the cached solver through the core's table", "[bridge][sp
   g.spd_free(s);
   g.spd_free(nullptr);
 }
+
+// The library solvers `tdv bench` weighs against the multigrid
+// (tdvcg_spd_lib_*, spd_lib.cpp) on the same networks: each gives the
+// Cholesky least squares' solution, the factorisations to round-off and
+// the CG to its tolerance; the symbolic analysis is done once for a
+// pattern and again only when the pattern changes.
+TEST_CASE("spd_lib: ICCG, LDLT and CHOLMOD solve the network, analysing each pattern once",
+          "[bridge][spd]") {
+  network net(24);
+  const int n = 2 * net.np;
+  std::vector<double> xd(n);
+  REQUIRE(tdvcg_lsq_solve(net.m, n, net.vals.size(), net.rows.data(), net.cols.data(),
+                          net.vals.data(), net.b.data(), 1e-6, xd.data(), nullptr) == TDVCG_OK);
+  const double scale = max_abs(xd);
+  for (tdvcg_spd_lib_method m : {TDVCG_SPD_LIB_ICCG, TDVCG_SPD_LIB_LDLT, TDVCG_SPD_LIB_CHOLMOD}) {
+    INFO("method " << (int)m);
+    tdvcg_error err{};
+    tdvcg_spd_lib *h = tdvcg_spd_lib_alloc(m, &err);
+    REQUIRE(h);
+    std::vector<double> x(n, 0.0);
+    int32_t it = -1;
+    auto solve = [&](network &nw) {
+      return tdvcg_spd_lib_solve(h, nw.np, nw.ptr.data(), nw.bcol.data(), nw.bval.data(),
+                                 nw.rhs.data(), x.data(), 1e-12, 5000, &it, &err);
+    };
+    REQUIRE(solve(net) == TDVCG_OK);
+    for (int j = 0; j < n; j++) CHECK(x[j] == Approx(xd[j]).margin(1e-6 * scale));
+    if (m == TDVCG_SPD_LIB_ICCG)
+      CHECK(it > 0);
+    else
+      CHECK(it == 0);
+    CHECK(tdvcg_spd_lib_analyses(h) == 1);
+    // new values on the same pattern: refactorised, not analysed again
+    network moved(24);
+    drift(moved, 1);
+    REQUIRE(solve(moved) == TDVCG_OK);
+    CHECK(tdvcg_spd_lib_analyses(h) == 1);
+    // another pattern (a smaller network): analysed again
+    network small(12);
+    x.assign(2 * small.np, 0.0);
+    REQUIRE(solve(small) == TDVCG_OK);
+    CHECK(tdvcg_spd_lib_analyses(h) == 2);
+    // bad input leaves x alone
+    std::vector<double> keep = x;
+    CHECK(tdvcg_spd_lib_solve(h, small.np, small.ptr.data(), small.bcol.data(),
+                              small.bval.data(), small.rhs.data(), x.data(), 1.5, 10, nullptr,
+                              &err) == TDVCG_EINVAL);
+    CHECK(x == keep);
+    tdvcg_spd_lib_free(h);
+  }
+  tdvcg_error err{};
+  CHECK(tdvcg_spd_lib_alloc(static_cast<tdvcg_spd_lib_method>(7), &err) == nullptr);
+  CHECK(err.code == TDVCG_EINVAL);
+  tdvcg_spd_lib_free(nullptr);
+  CHECK(tdvcg_spd_lib_analyses(nullptr) == 0);
+}

@@ -87,6 +87,15 @@ int tdvcg_dot_sign(const double a[2], const double b[2], const double c[2],
 int tdvcg_cross_sign(const double a[2], const double b[2], const double c[2],
                      const double d[2]) TDVCG_NOEXCEPT;
 
+/** The exact signs of tdvcg_orient2d and tdvcg_incircle from CGAL's Epick
+ *  predicates alone, without the bridge's semi-static filter in front
+ *  (filter.hpp): the same signs, for `tdv bench` to weigh the filter.
+ *  Same preconditions; never fail. */
+int tdvcg_orient2d_cgal(const double a[2], const double b[2],
+                        const double c[2]) TDVCG_NOEXCEPT;
+int tdvcg_incircle_cgal(const double a[2], const double b[2], const double c[2],
+                        const double d[2]) TDVCG_NOEXCEPT;
+
 /** Plain-double orientation: the sign of the 2x2 determinant evaluated in
  *  double arithmetic, as in Shewchuk's orient2dfast.  NOT ROBUST: can return a
  *  wrong sign near degeneracy, and 0 where products underflow. */
@@ -246,6 +255,46 @@ tdvcg_status tdvcg_spd_restore(tdvcg_spd *s, const tdvcg_spd_state *state,
                                const int32_t *row_ptr, const int32_t *cols,
                                const double *vals, const double *xy,
                                tdvcg_error *err) TDVCG_NOEXCEPT;
+
+/* ------------------------------------------- library solvers (tdv bench)
+ * The systems of tdvcg_spd_solve solved by well-kept libraries instead of
+ * the multigrid (spd_lib.cpp), so that `tdv bench` can weigh them on the
+ * flattening's real matrices.  A handle keeps its symbolic analysis (the
+ * ordering and the factor's structure) and redoes it only when the block
+ * pattern changes; the numeric factorisation is redone at every call. */
+typedef enum tdvcg_spd_lib_method {
+  TDVCG_SPD_LIB_ICCG = 0,   /* Eigen ConjugateGradient, IncompleteCholesky (AMD), from x */
+  TDVCG_SPD_LIB_LDLT = 1,   /* Eigen SimplicialLDLT, AMD ordering */
+  TDVCG_SPD_LIB_CHOLMOD = 2 /* SuiteSparse CHOLMOD supernodal LLT (Eigen CholmodSupport) */
+} tdvcg_spd_lib_method;
+
+typedef struct tdvcg_spd_lib tdvcg_spd_lib;
+
+/** A new handle of one method; NULL on TDVCG_EINVAL (unknown method) or
+ *  TDVCG_ENOMEM, err filled. */
+tdvcg_spd_lib *tdvcg_spd_lib_alloc(tdvcg_spd_lib_method method,
+                                   tdvcg_error *err) TDVCG_NOEXCEPT;
+
+/** Free; NULL is a no-op. */
+void tdvcg_spd_lib_free(tdvcg_spd_lib *s) TDVCG_NOEXCEPT;
+
+/** Solve K x = b with the arguments of tdvcg_spd_solve (no points: the
+ *  libraries need none).  ICCG starts from x and stops at |b - K x| <=
+ *  rtol |b| within max_iter iterations (*iterations, may be NULL, gets
+ *  them); the factorisations solve to round-off and set *iterations to 0.
+ *  Errors (x untouched): TDVCG_EINVAL (NULL, np < 1, a malformed pattern,
+ *  non-finite K, rtol not in (0, 1), max_iter < 0), TDVCG_EDEGENERATE (the
+ *  factorisation failed: K not positive definite), TDVCG_ENOCONV (no
+ *  convergence, a non-finite result), TDVCG_ENOMEM, TDVCG_EINTERNAL. */
+tdvcg_status tdvcg_spd_lib_solve(tdvcg_spd_lib *s, int32_t np,
+                                 const int32_t *row_ptr, const int32_t *cols,
+                                 const double *vals, const double *b, double *x,
+                                 double rtol, int32_t max_iter,
+                                 int32_t *iterations,
+                                 tdvcg_error *err) TDVCG_NOEXCEPT;
+
+/** Symbolic analyses done so far (one per change of pattern; 0 for NULL). */
+int64_t tdvcg_spd_lib_analyses(const tdvcg_spd_lib *s) TDVCG_NOEXCEPT;
 
 #ifdef __cplusplus
 }
