@@ -4,7 +4,6 @@
  * the patch's shape change, next to the mean-field prediction
  * eq:total-CE from the run's own N(0).  PAPER: fig:3, eq:total-CE.
  */
-#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,87 +11,32 @@
 #include "internal.h"
 #include "tdv/tdv_meanfield.h"
 #include "tdv/tdv_sweep.h"
+#include "tdv/tdv_table.h"
 
 /* The series.csv columns the summary reads, by name. */
 enum { C_STEP, C_T, C_CELLS, C_Q, C_N, C_ASPECT, C_ELONGATION, C_T1, C_COUNT };
 static const char *const kColumns[C_COUNT] = {"step", "t", "cells", "q", "N",
                                              "aspect_ratio", "elongation", "t1_total"};
 
-/* A header line of series.csv has a few hundred characters, a row about as
-   many: lines longer than this are not a series. */
-#define LINE_MAX_CHARS 8192
-
-/* Where each needed column is in the header line (its field index). */
-static tdv_status find_columns(char *header, const char *path, int *at, tdv_err *err) {
-  int field = 0;
-  header[strcspn(header, "\r\n")] = '\0';
-  for (int c = 0; c < C_COUNT; c++) at[c] = -1;
-  for (char *tok = header; tok; field++) {
-    char *comma = strchr(tok, ',');
-    if (comma) *comma = '\0';
-    for (int c = 0; c < C_COUNT; c++)
-      if (!strcmp(tok, kColumns[c])) at[c] = field;
-    tok = comma ? comma + 1 : NULL;
-  }
-  for (int c = 0; c < C_COUNT; c++)
-    if (at[c] < 0)
-      return TDV_FAIL(err, TDV_EPARSE, "sweep %s: no column '%s'", path, kColumns[c]);
-  return TDV_OK;
-}
-
-/* The needed fields of one row into v[C_COUNT]. */
-static tdv_status read_row(char *line, const int *at, const char *path, int lineno, double *v,
-                           tdv_err *err) {
-  int field = 0;
-  char *p = line;
-  for (int c = 0; c < C_COUNT; c++) v[c] = NAN;
-  while (p) {
-    char *comma = strchr(p, ','), *end;
-    if (comma) *comma = '\0';
-    for (int c = 0; c < C_COUNT; c++)
-      if (at[c] == field) {
-        errno = 0;
-        v[c] = strtod(p, &end);
-        if (end == p || (*end && *end != '\n') || !isfinite(v[c]))
-          return TDV_FAIL(err, TDV_EPARSE, "sweep %s:%d: '%s' is not a number", path, lineno, p);
-      }
-    p = comma ? comma + 1 : NULL;
-    field++;
-  }
-  for (int c = 0; c < C_COUNT; c++)
-    if (isnan(v[c])) return TDV_FAIL(err, TDV_EPARSE, "sweep %s:%d: short row", path, lineno);
-  return TDV_OK;
-}
-
-/* The rows of the file as a growing array of C_COUNT values each. */
+/* The rows of the file as an array of C_COUNT values each (row-major). */
 static tdv_status read_series(const char *path, double **rows, size_t *n, tdv_err *err) {
-  FILE *f = fopen(path, "r");
-  char line[LINE_MAX_CHARS];
-  int at[C_COUNT], lineno = 1;
-  size_t cap = 0;
-  tdv_status st;
+  tdv_table *t = tdv_table_load(path, err);
+  double *col = NULL;
+  tdv_status st = t ? TDV_OK : err ? err->code : TDV_EIO;
   *rows = NULL;
-  *n = 0;
-  if (!f) return TDV_FAIL(err, TDV_EIO, "sweep %s: cannot open: %s", path, strerror(errno));
-  st = fgets(line, sizeof line, f) ? find_columns(line, path, at, err)
-                                   : TDV_FAIL(err, TDV_EPARSE, "sweep %s: empty", path);
-  while (st == TDV_OK && fgets(line, sizeof line, f)) {
-    lineno++;
-    if (*n == cap) {
-      double *grown = tdvi_alloc_fault()
-                          ? NULL
-                          : realloc(*rows, (cap = cap ? 2 * cap : 64) * C_COUNT * sizeof **rows);
-      if (!grown) {
-        st = TDV_FAIL(err, TDV_ENOMEM, "sweep: rows of %s", path);
-        break;
-      }
-      *rows = grown;
-    }
-    st = read_row(line, at, path, lineno, *rows + *n * C_COUNT, err);
-    if (st == TDV_OK) (*n)++;
-  }
-  fclose(f);
+  *n = t ? (size_t)tdv_table_rows(t) : 0;
   if (st == TDV_OK && *n == 0) st = TDV_FAIL(err, TDV_EPARSE, "sweep %s: no rows", path);
+  if (st == TDV_OK) {
+    *rows = tdvi_calloc(*n * C_COUNT, sizeof **rows, "sweep series rows", err);
+    col = tdvi_calloc(*n, sizeof *col, "sweep series column", err);
+    if (!*rows || !col) st = TDV_ENOMEM;
+  }
+  for (int c = 0; st == TDV_OK && c < C_COUNT; c++) {
+    st = tdv_table_column(t, kColumns[c], col, err);
+    for (size_t i = 0; st == TDV_OK && i < *n; i++) (*rows)[i * C_COUNT + (size_t)c] = col[i];
+  }
+  free(col);
+  tdv_table_free(t);
   return st;
 }
 
