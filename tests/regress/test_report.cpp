@@ -263,6 +263,7 @@ TEST_CASE("report source: steady order, strain rate and the source convention",
     CHECK(num(rows[p], "strain_rate_mean") == Approx(rate[p]).epsilon(1e-9));
     CHECK(num(rows[p], "elongation_rate_mean") == Approx(rate[p] / 2).epsilon(1e-9));
     CHECK(num(rows[p], "theta_mean") == Approx(0.1).epsilon(1e-14));
+    CHECK(num(rows[p], "q_star_mean") == Approx(0.4).epsilon(1e-15));
     CHECK(num(rows[p], "q0") == Approx(0.36).epsilon(1e-15));
     CHECK(num(rows[p], "N_weak_source") == Approx(p ? weak : 0.0).epsilon(1e-12));
   }

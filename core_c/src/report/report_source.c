@@ -4,7 +4,8 @@
  * steady strain rate of each point against the axis [report] x (the
  * source strength, or the isogonal bias), with the mean field beside them.
  *
- * Measured, per run: N* the mean of N over the window; the strain rate
+ * Measured, per run: N* and q* the means of N and q over the window
+ * (sec:ext-fields: q* does not depend on the source); the strain rate
  * the least-squares slope of ln aspect_ratio over the fit window (the
  * paper's t = 0.5-1.5), which is 2 |dL/dt| of the mean field's log-strain
  * L; the axis of the order, theta over the window (circular mean of
@@ -37,7 +38,7 @@
    is ~2 per tau). */
 #define STEADY_DURATION 40.0
 
-enum { R_X, R_NSTAR, R_RATE, R_THETA, R_ELONG, R_QI, R_NI, R_QRESET, R_CYC, R_COUNT };
+enum { R_X, R_NSTAR, R_RATE, R_THETA, R_ELONG, R_QSTAR, R_QI, R_NI, R_QRESET, R_CYC, R_COUNT };
 
 typedef struct point_stat {
   int point, runs;
@@ -75,6 +76,7 @@ static tdv_status measure_run(const rp_sweep *rs, rp_run *r, int xaxis, double *
     v[R_RATE] = rp_window_slope(c[0], c[2], n, o->fit_start, o->fit_end);
     v[R_ELONG] = rp_window_slope(c[0], c[4], n, o->fit_start, o->fit_end);
     v[R_THETA] = fmod(0.5 * atan2(sn, cs) + 3.14159265358979323846, 3.14159265358979323846);
+    rp_window_mean(c[0], c[5], n, o->window_start, o->window_end, &v[R_QSTAR]);
     v[R_QI] = c[5][0];
     v[R_NI] = c[1][0];
     v[R_QRESET] = c[6][n - 1];
@@ -171,7 +173,7 @@ static tdv_status isogonal_model(const rp_sweep *rs, point_stat *p, tdv_err *err
 static tdv_status write_csv(const rp_sweep *rs, const char *name, const point_stat *p, int np,
                             int iso, tdv_err *err) {
   static const char *const nm[R_COUNT] = {"x", "N_star", "strain_rate", "theta", "elongation_rate",
-                                          "q_init", "N_init", "q_reset", "t1_cycles"};
+                                          "q_star", "q_init", "N_init", "q_reset", "t1_cycles"};
   tdv_file_atomic af;
   tdv_status st = rp_open(rs, name, &af, err);
   if (st != TDV_OK) return st;
@@ -248,7 +250,7 @@ static void headline(const rp_sweep *rs, FILE *md, const point_stat *p, int np, 
           "the paper's) and of the exact renewal process (docs/meanfield.md §3.10), with q0 "
           "the runs' mean q_reset.\n\n"
           "| x | runs | N* | sd | N* FP | N* renewal | theta | theta FP | strain rate | sd | FP | "
-          "renewal | elongation rate |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n", md);
+          "renewal | elongation rate | q* |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n", md);
   else
     fputs("Source convention: [source] strength is the coefficient of eq:tension-dyn-source "
           "(tdv run's); the mean field runs with `convention = tension`, so the N_S of "
@@ -257,20 +259,20 @@ static void headline(const rp_sweep *rs, FILE *md, const point_stat *p, int np, 
           "times measured the same way, its state at 40 tau, and the weak-source formula "
           "N* = N_S / (4 sigma^2 qbar* tau gamma*).\n\n"
           "| x | runs | N* | sd | N* ODE window | N* ODE 40 tau | N* weak source | theta | "
-          "strain rate | sd | ODE fit | ODE 40 tau | elongation rate |\n"
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n", md);
+          "strain rate | sd | ODE fit | ODE 40 tau | elongation rate | q* |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n", md);
   for (int i = 0; i < np; i++) {
     const point_stat *q = &p[i];
     if (iso)
-      fprintf(md, "| %g | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
+      fprintf(md, "| %g | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
               q->x, q->runs, q->mean[R_NSTAR], q->sd[R_NSTAR], q->mf_N, q->mf_renewal_N,
               q->mean[R_THETA], q->mf_theta, q->mean[R_RATE], q->sd[R_RATE], q->mf_rate,
-              q->mf_renewal_rate, q->mean[R_ELONG]);
+              q->mf_renewal_rate, q->mean[R_ELONG], q->mean[R_QSTAR]);
     else
-      fprintf(md, "| %g | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
+      fprintf(md, "| %g | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
               q->x, q->runs, q->mean[R_NSTAR], q->sd[R_NSTAR], q->mf_N, q->mf_N_steady, q->mf_weak,
               q->mean[R_THETA], q->mean[R_RATE], q->sd[R_RATE], q->mf_rate, q->mf_rate_steady,
-              q->mean[R_ELONG]);
+              q->mean[R_ELONG], q->mean[R_QSTAR]);
   }
   fputs(iso ? "\nThe paper (fig:6 F, G): N* \"predicted quite precisely\", the strain rate "
               "underestimated by eq:U_dot; the flow perpendicular to the cell elongation.\n\n"
