@@ -272,6 +272,49 @@ TEST_CASE("report source: steady order, strain rate and the source convention",
   CHECK(fs::file_size(dir + "/out/source.png") > 10000);
 }
 
+TEST_CASE("report isogonal: the mean field at the runs' measured isogonal strain",
+          "[regress][report]") {
+  const std::string dir = fresh("isogonal");
+  std::ofstream(dir + "/sweep.ini") << kScene << "[sweep]\ninitial.shear = 0.1, 0.2\n[report]\n"
+                                    << "kind = isogonal\nx = initial.shear\n";
+  // iso_strain 0.04 and 0.08 over the window, its axis 1.5 (pi/2 - 0.07);
+  // N 0.06 and 0.12 along theta 1.5.
+  const double U[2] = {0.04, 0.08};
+  for (int p = 0; p < 2; p++) {
+    const std::string run = dir + "/runs/p" + std::to_string(p) + "_r0";
+    fs::create_directories(run);
+    std::ofstream f(run + "/series.csv");
+    f.precision(17);
+    f << "step,t,q,N,theta,aspect_ratio,elongation,t1_cycles,q_reset,iso_strain,iso_angle\n";
+    for (int k = 0; k <= 25; k++)
+      f << 10 * k << "," << 0.1 * k << ",0.4," << 1.5 * U[p] << ",1.5," << std::exp(-0.1 * k)
+        << "," << std::exp(-0.05 * k) << ",5,0.36," << U[p] << ",1.5\n";
+  }
+  write_summary(dir, {{"p0_r0", 0}, {"p1_r0", 0}});
+  const tdvt::run_result r = tdvt::run_tdv("report " + dir + " --out " + dir + "/out", dir + "/io");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto rows = table_of(dir + "/out/isogonal.csv");
+  REQUIRE(rows.size() == 2);
+  for (int p = 0; p < 2; p++) {
+    tdv_meanfield_scene mf;
+    tdv_meanfield_scene_default(&mf);
+    mf.q0 = 0.36;
+    mf.has_isogonal = 1;
+    mf.iso_U = U[p];
+    tdv_meanfield_isogonal fp;
+    REQUIRE(tdv_meanfield_isogonal_steady(&mf, U[p], &fp, nullptr) == TDV_OK);
+    INFO("point " << p);
+    CHECK(num(rows[p], "U") == Approx(U[p]).epsilon(1e-15));
+    CHECK(num(rows[p], "iso_angle_mean") == Approx(1.5).epsilon(1e-14));
+    CHECK(num(rows[p], "N_star_mean") == Approx(1.5 * U[p]).epsilon(1e-14));
+    CHECK(num(rows[p], "strain_rate_mean") == Approx(-1.0).epsilon(1e-9));
+    CHECK(num(rows[p], "N_mf") == Approx(fp.N).epsilon(1e-12));
+    CHECK(num(rows[p], "strain_rate_mf") == Approx(2 * fp.strain_rate).epsilon(1e-12));
+  }
+  CHECK(fs::file_size(dir + "/out/isogonal.png") > 10000);
+}
+
 TEST_CASE("report: bad folders exit 2, too few runs exit 1", "[regress][report]") {
   const std::string dir = fresh("bad");
   tdvt::run_result r = tdvt::run_tdv("report " + dir + "/nope --out " + dir + "/out", dir + "/io");

@@ -21,9 +21,11 @@
  *     scene's; the ODE over the run's own times, measured the same way
  *     (window mean of N, fit of ln a), its long-time steady state (40 tau)
  *     and the weak-source formula N* = N_S / (4 sigma^2 qbar* tau gamma*);
- *   isogonal: the steady state of app:isogonal_fokker_planck at U = |x|
- *     (app:simulation_methods: the relative anisotropy of U_iso is about
- *     that of S0, diag(1 - x, 1 + x): |x|), Fokker-Planck and renewal.
+ *   isogonal: the steady state of app:isogonal_fokker_planck, Fokker-Planck
+ *     and renewal, at U the runs' measured isogonal strain over the window
+ *     (the elastic model's `iso_strain` column), or, for a series without
+ *     it, at U = |x| (app:simulation_methods: the relative anisotropy of
+ *     U_iso is about that of S0, diag(1 - x, 1 + x): |x|).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -38,17 +40,43 @@
    is ~2 per tau). */
 #define STEADY_DURATION 40.0
 
-enum { R_X, R_NSTAR, R_RATE, R_THETA, R_ELONG, R_QSTAR, R_QI, R_NI, R_QRESET, R_CYC, R_COUNT };
+enum { R_X, R_NSTAR, R_RATE, R_THETA, R_ELONG, R_QSTAR, R_QI, R_NI, R_QRESET, R_CYC, R_U, R_UANGLE,
+       R_COUNT };
 
 typedef struct point_stat {
   int point, runs;
-  double x;
+  double x, U; /* the axis value; the U_iso the model is evaluated at */
   double mean[R_COUNT], sd[R_COUNT];
   double q0;                       /* used for the mean field */
   double mf_N, mf_rate;            /* over the runs' window and fit */
   double mf_N_steady, mf_rate_steady, mf_weak;
   double mf_renewal_N, mf_renewal_rate, mf_theta;
 } point_stat;
+
+/* The circular mean of the axes a[n] (mod pi) over the rows in [lo, hi]. */
+static double mean_axis(const double *t, const double *a, int n, double lo, double hi) {
+  double cs = 0, sn = 0;
+  for (int i = 0; i < n; i++)
+    if (t[i] >= lo - 1e-9 && t[i] <= hi + 1e-9) cs += cos(2 * a[i]), sn += sin(2 * a[i]);
+  return fmod(0.5 * atan2(sn, cs) + 3.14159265358979323846, 3.14159265358979323846);
+}
+
+/* The elastic model's measured isogonal strain (iso_strain, iso_angle):
+   its mean and axis over the window. */
+static tdv_status iso_window(const rp_sweep *rs, const rp_run *r, const double *t, int n, double *U,
+                             double *angle, tdv_err *err) {
+  double *u = NULL, *a = NULL;
+  int m = 0;
+  tdv_status st = rp_column(r, "iso_strain", &u, &m, err);
+  if (st == TDV_OK) st = rp_column(r, "iso_angle", &a, &m, err);
+  if (st == TDV_OK) {
+    rp_window_mean(t, u, n, rs->opts->window_start, rs->opts->window_end, U);
+    *angle = mean_axis(t, a, n, rs->opts->window_start, rs->opts->window_end);
+  }
+  free(u);
+  free(a);
+  return st;
+}
 
 /* The measurements of run r into v[R_COUNT] (r left out when it lacks a
    column or a row in a window). */
@@ -65,22 +93,22 @@ static tdv_status measure_run(const rp_sweep *rs, rp_run *r, int xaxis, double *
     st = TDV_OK;
   } else if (st == TDV_OK) {
     const tdv_sweep_report *o = rs->opts;
-    double cs = 0, sn = 0;
     int k = rp_window_mean(c[0], c[1], n, o->window_start, o->window_end, &v[R_NSTAR]);
     for (int i = 0; i < n; i++) {
       c[2][i] = log(c[2][i]);
       c[4][i] = log(c[4][i]);
-      if (c[0][i] >= o->window_start - 1e-9 && c[0][i] <= o->window_end + 1e-9)
-        cs += cos(2 * c[3][i]), sn += sin(2 * c[3][i]);
     }
     v[R_RATE] = rp_window_slope(c[0], c[2], n, o->fit_start, o->fit_end);
     v[R_ELONG] = rp_window_slope(c[0], c[4], n, o->fit_start, o->fit_end);
-    v[R_THETA] = fmod(0.5 * atan2(sn, cs) + 3.14159265358979323846, 3.14159265358979323846);
+    v[R_THETA] = mean_axis(c[0], c[3], n, o->window_start, o->window_end);
     rp_window_mean(c[0], c[5], n, o->window_start, o->window_end, &v[R_QSTAR]);
     v[R_QI] = c[5][0];
     v[R_NI] = c[1][0];
     v[R_QRESET] = c[6][n - 1];
     v[R_CYC] = c[7][n - 1];
+    v[R_U] = v[R_UANGLE] = NAN;
+    if (tdv_table_col(r->series, "iso_strain") >= 0 && tdv_table_col(r->series, "iso_angle") >= 0)
+      st = iso_window(rs, r, c[0], n, &v[R_U], &v[R_UANGLE], err);
     if (k == 0 || !isfinite(v[R_RATE]))
       rp_leave_out(r, "no rows in the window %g-%g or the fit %g-%g tau", o->window_start,
                    o->window_end, o->fit_start, o->fit_end);
@@ -148,18 +176,20 @@ static tdv_status source_model(const rp_sweep *rs, const rp_run *run, point_stat
   return st;
 }
 
-/* Isogonal: the steady states of both models at U = |x|. */
+/* Isogonal: the steady states of both models at U, the runs' measured
+   isogonal strain where the series has it, else |x|. */
 static tdv_status isogonal_model(const rp_sweep *rs, point_stat *p, tdv_err *err) {
   tdv_meanfield_scene mf;
   tdv_meanfield_isogonal fp, rn;
   tdv_status st;
+  p->U = isfinite(p->mean[R_U]) ? p->mean[R_U] : fabs(p->x);
   mf_scene(rs, p, &mf);
   mf.has_isogonal = 1;
-  mf.iso_U = fabs(p->x);
+  mf.iso_U = p->U;
   mf.iso_model = TDV_MF_ISO_FOKKER_PLANCK;
-  st = tdv_meanfield_isogonal_steady(&mf, fabs(p->x), &fp, err);
+  st = tdv_meanfield_isogonal_steady(&mf, p->U, &fp, err);
   mf.iso_model = TDV_MF_ISO_RENEWAL;
-  if (st == TDV_OK) st = tdv_meanfield_isogonal_steady(&mf, fabs(p->x), &rn, err);
+  if (st == TDV_OK) st = tdv_meanfield_isogonal_steady(&mf, p->U, &rn, err);
   if (st == TDV_OK) {
     p->mf_N = fp.N;
     p->mf_rate = 2 * fp.strain_rate; /* d ln a/dt = 2 |dL/dt| */
@@ -172,15 +202,16 @@ static tdv_status isogonal_model(const rp_sweep *rs, point_stat *p, tdv_err *err
 
 static tdv_status write_csv(const rp_sweep *rs, const char *name, const point_stat *p, int np,
                             int iso, tdv_err *err) {
-  static const char *const nm[R_COUNT] = {"x", "N_star", "strain_rate", "theta", "elongation_rate",
-                                          "q_star", "q_init", "N_init", "q_reset", "t1_cycles"};
+  static const char *const nm[R_COUNT] = {
+      "x", "N_star", "strain_rate", "theta", "elongation_rate", "q_star", "q_init", "N_init",
+      "q_reset", "t1_cycles", "iso_strain", "iso_angle"};
   tdv_file_atomic af;
   tdv_status st = rp_open(rs, name, &af, err);
   if (st != TDV_OK) return st;
   fprintf(af.fp, "point,runs,%s", rs->opts->x);
   for (int k = 1; k < R_COUNT; k++)
     fprintf(af.fp, ",%s_mean,%s_sd", nm[k], nm[k]);
-  fputs(iso ? ",q0,N_mf,strain_rate_mf,theta_mf,N_mf_renewal,strain_rate_mf_renewal\n"
+  fputs(iso ? ",q0,U,N_mf,strain_rate_mf,theta_mf,N_mf_renewal,strain_rate_mf_renewal\n"
             : ",q0,N_mf_window,strain_rate_mf_fit,N_mf_steady,strain_rate_mf_steady,N_weak_source\n",
         af.fp);
   for (int i = 0; i < np; i++) {
@@ -188,8 +219,8 @@ static tdv_status write_csv(const rp_sweep *rs, const char *name, const point_st
     for (int k = 1; k < R_COUNT; k++)
       fprintf(af.fp, ",%.17g,%.17g", p[i].mean[k], p[i].sd[k]);
     if (iso)
-      fprintf(af.fp, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", p[i].q0, p[i].mf_N, p[i].mf_rate,
-              p[i].mf_theta, p[i].mf_renewal_N, p[i].mf_renewal_rate);
+      fprintf(af.fp, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", p[i].q0, p[i].U, p[i].mf_N,
+              p[i].mf_rate, p[i].mf_theta, p[i].mf_renewal_N, p[i].mf_renewal_rate);
     else
       fprintf(af.fp, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", p[i].q0, p[i].mf_N, p[i].mf_rate,
               p[i].mf_N_steady, p[i].mf_rate_steady, p[i].mf_weak);
@@ -208,7 +239,7 @@ static tdv_status plot(const rp_sweep *rs, const point_stat *p, int np, int iso,
     if (!col[k]) st = TDV_ENOMEM;
   }
   for (int i = 0; st == TDV_OK && i < np; i++) {
-    col[0][i] = p[i].x;
+    col[0][i] = iso ? p[i].U : p[i].x;
     col[1][i] = p[i].mean[R_NSTAR];
     col[2][i] = p[i].mean[R_RATE];
     col[3][i] = p[i].mf_N;
@@ -217,8 +248,9 @@ static tdv_status plot(const rp_sweep *rs, const point_stat *p, int np, int iso,
     col[6][i] = iso ? p[i].mf_renewal_rate : p[i].mf_rate_steady;
     col[7][i] = p[i].mf_weak;
   }
-  if (st == TDV_OK) st = tdv_plot_labels(pl, 0, rs->opts->x, "N*", "steady nematic order", err);
-  if (st == TDV_OK) st = tdv_plot_labels(pl, 1, rs->opts->x, "d ln a / dt", "strain rate", err);
+  const char *xl = iso ? "U_iso" : rs->opts->x;
+  if (st == TDV_OK) st = tdv_plot_labels(pl, 0, xl, "N*", "steady nematic order", err);
+  if (st == TDV_OK) st = tdv_plot_labels(pl, 1, xl, "d ln a / dt", "strain rate", err);
   if (st == TDV_OK) st = tdv_plot_add(pl, 0, TDV_PLOT_POINTS, 0, "simulations", col[0], col[1], NULL, np, err);
   if (st == TDV_OK) st = tdv_plot_add(pl, 1, TDV_PLOT_POINTS, 0, "simulations", col[0], col[2], NULL, np, err);
   if (st == TDV_OK)
@@ -246,11 +278,15 @@ static void headline(const rp_sweep *rs, FILE *md, const point_stat *p, int np, 
               "elongation over the fit (> 0: the patch extends along x).  Mean and sd over each "
               "point's runs.\n\n", o->x, o->window_start, o->window_end, o->fit_start, o->fit_end);
   if (iso)
-    fputs("Mean field: the steady state at U = |x| of app:isogonal_fokker_planck (Fokker-Planck, "
+    fputs("Mean field: the steady state at U of app:isogonal_fokker_planck (Fokker-Planck, "
           "the paper's) and of the exact renewal process (docs/meanfield.md §3.10), with q0 "
-          "the runs' mean q_reset.\n\n"
-          "| x | runs | N* | sd | N* FP | N* renewal | theta | theta FP | strain rate | sd | FP | "
-          "renewal | elongation rate | q* |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n", md);
+          "the runs' mean q_reset; U the runs' measured isogonal strain over the window "
+          "(`iso_strain`: (u1 - u2)/(u1 + u2) of the kites' mean map from tension vertices to "
+          "cell centroids) where the series has it, else |x|.  theta FP is measured from the "
+          "axis of U_iso (`iso_angle`).\n\n"
+          "| x | runs | U | U axis | N* | sd | N* FP | N* renewal | theta | theta FP | strain rate | "
+          "sd | FP | renewal | elongation rate | q* |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n", md);
   else
     fputs("Source convention: [source] strength is the coefficient of eq:tension-dyn-source "
           "(tdv run's); the mean field runs with `convention = tension`, so the N_S of "
@@ -264,8 +300,8 @@ static void headline(const rp_sweep *rs, FILE *md, const point_stat *p, int np, 
   for (int i = 0; i < np; i++) {
     const point_stat *q = &p[i];
     if (iso)
-      fprintf(md, "| %g | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
-              q->x, q->runs, q->mean[R_NSTAR], q->sd[R_NSTAR], q->mf_N, q->mf_renewal_N,
+      fprintf(md, "| %g | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
+              q->x, q->runs, q->U, q->mean[R_UANGLE], q->mean[R_NSTAR], q->sd[R_NSTAR], q->mf_N, q->mf_renewal_N,
               q->mean[R_THETA], q->mf_theta, q->mean[R_RATE], q->sd[R_RATE], q->mf_rate,
               q->mf_renewal_rate, q->mean[R_ELONG], q->mean[R_QSTAR]);
     else
