@@ -11,7 +11,8 @@
  * L; the axis of the order, theta over the window (circular mean of
  * 2 theta); and the sign of the slope of ln elongation (the box measure:
  * > 0 the patch extends along x, < 0 along y), the strain's orientation.
- * Per point: mean and sample sd over its runs.
+ * Per point: mean and sample sd over its runs (axes: the circular mean and
+ * the spread sqrt(-2 ln R) / 2 of their doubled angles).
  *
  * Mean field, from the point's mean q(0), N(0) and q0 the mean q_reset of
  * its runs' last rows (as kind = traces):
@@ -59,6 +60,17 @@ static double mean_axis(const double *t, const double *a, int n, double lo, doub
   for (int i = 0; i < n; i++)
     if (t[i] >= lo - 1e-9 && t[i] <= hi + 1e-9) cs += cos(2 * a[i]), sn += sin(2 * a[i]);
   return fmod(0.5 * atan2(sn, cs) + 3.14159265358979323846, 3.14159265358979323846);
+}
+
+/* Axes a[n] (mod pi) of the runs: their circular mean and spread
+   sqrt(-2 ln R) / 2, R = |<e^{2ia}>| (0 when they agree; an arithmetic mean
+   of axes near 0 and near pi would be pi/2). */
+static void axis_mean_spread(const double *a, int n, double *mean, double *spread) {
+  double cs = 0, sn = 0, R;
+  for (int i = 0; i < n; i++) cs += cos(2 * a[i]) / n, sn += sin(2 * a[i]) / n;
+  R = sqrt(cs * cs + sn * sn);
+  *mean = n ? fmod(0.5 * atan2(sn, cs) + 3.14159265358979323846, 3.14159265358979323846) : NAN;
+  *spread = n && R > 0 ? 0.5 * sqrt(fmax(0.0, -2 * log(fmin(R, 1.0)))) : NAN;
 }
 
 /* The elastic model's measured isogonal strain (iso_strain, iso_angle):
@@ -345,7 +357,8 @@ static tdv_status steady_report(rp_sweep *rs, FILE *md, int iso, tdv_err *err) {
     q->runs = nr;
     for (int k = 0; k < R_COUNT; k++) {
       for (int r = 0; r < nr; r++) buf[r] = v[(size_t)r * R_COUNT + k];
-      rp_mean_sd(buf, nr, &q->mean[k], &q->sd[k]);
+      if (k == R_THETA || k == R_UANGLE) axis_mean_spread(buf, nr, &q->mean[k], &q->sd[k]);
+      else rp_mean_sd(buf, nr, &q->mean[k], &q->sd[k]);
     }
     q->x = q->mean[R_X];
     q->q0 = 0;
