@@ -226,22 +226,26 @@ TEST_CASE("report source: steady order, strain rate and the source convention",
           "[regress][report]") {
   const std::string dir = fresh("source");
   std::ofstream(dir + "/sweep.ini") << kScene << "[source]\nstrength = 0\n[sweep]\n"
-                                    << "source.strength = 0, 0.2\n[report]\nkind = source\n";
+                                    << "source.strength = 0, 0.2\nreplicates = 2\n[report]\nkind = source\n";
   // N = 0.1 and 0.3 over the default window (2.25-2.45); aspect_ratio =
   // e^{rate t} and elongation e^{rate t / 2}: the fitted slopes over
-  // 0.5-1.5 are rate and rate / 2 exactly; theta 0.1 throughout.
+  // 0.5-1.5 are rate and rate / 2 exactly.  The two replicates' axes are
+  // 0.1 + 0.14 and 0.1 - 0.14 + pi: as axes their mean is 0.1 (as numbers
+  // it would be 0.1 + pi/2) and their spread sqrt(-2 ln cos 0.28) / 2.
   const double N[2] = {0.1, 0.3}, rate[2] = {0.05, 0.4};
-  for (int p = 0; p < 2; p++) {
-    const std::string run = dir + "/runs/p" + std::to_string(p) + "_r0";
-    fs::create_directories(run);
-    std::ofstream f(run + "/series.csv");
-    f.precision(17);
-    f << "step,t,q,N,theta,aspect_ratio,elongation,t1_cycles,q_reset\n";
-    for (int k = 0; k <= 25; k++)
-      f << 10 * k << "," << 0.1 * k << ",0.4," << N[p] << ",0.1," << std::exp(rate[p] * 0.1 * k)
-        << "," << std::exp(0.5 * rate[p] * 0.1 * k) << ",5,0.36\n";
-  }
-  write_summary(dir, {{"p0_r0", 0}, {"p1_r0", 0}});
+  for (int p = 0; p < 2; p++)
+    for (int rep = 0; rep < 2; rep++) {
+      const std::string run = dir + "/runs/p" + std::to_string(p) + "_r" + std::to_string(rep);
+      fs::create_directories(run);
+      std::ofstream f(run + "/series.csv");
+      f.precision(17);
+      f << "step,t,q,N,theta,aspect_ratio,elongation,t1_cycles,q_reset\n";
+      for (int k = 0; k <= 25; k++)
+        f << 10 * k << "," << 0.1 * k << ",0.4," << N[p] << "," << (rep ? 0.1 - 0.14 + M_PI : 0.24)
+          << "," << std::exp(rate[p] * 0.1 * k) << "," << std::exp(0.5 * rate[p] * 0.1 * k)
+          << ",5,0.36\n";
+    }
+  write_summary(dir, {{"p0_r0", 0}, {"p0_r1", 0}, {"p1_r0", 0}, {"p1_r1", 0}});
   const tdvt::run_result r = tdvt::run_tdv("report " + dir + " --out " + dir + "/out", dir + "/io");
   INFO(r.err);
   REQUIRE(r.status == 0);
@@ -262,7 +266,8 @@ TEST_CASE("report source: steady order, strain rate and the source convention",
     CHECK(num(rows[p], "N_star_mean") == Approx(N[p]).epsilon(1e-15));
     CHECK(num(rows[p], "strain_rate_mean") == Approx(rate[p]).epsilon(1e-9));
     CHECK(num(rows[p], "elongation_rate_mean") == Approx(rate[p] / 2).epsilon(1e-9));
-    CHECK(num(rows[p], "theta_mean") == Approx(0.1).epsilon(1e-14));
+    CHECK(num(rows[p], "theta_mean") == Approx(0.1).epsilon(1e-12));
+    CHECK(num(rows[p], "theta_sd") == Approx(0.5 * std::sqrt(-2 * std::log(std::cos(0.28)))).epsilon(1e-9));
     CHECK(num(rows[p], "q_star_mean") == Approx(0.4).epsilon(1e-15));
     CHECK(num(rows[p], "q0") == Approx(0.36).epsilon(1e-15));
     CHECK(num(rows[p], "N_weak_source") == Approx(p ? weak : 0.0).epsilon(1e-12));
