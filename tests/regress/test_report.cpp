@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -125,6 +126,14 @@ TEST_CASE("report total_strain: tables, correlation, slopes, q-dependence; a fai
   CHECK(md.find("`p4_r0`: exit status 1") != std::string::npos);
   CHECK(md.find("`p4_r1`: not run") != std::string::npos);
   CHECK(md.find("cN = 1.000 +- 0.000, cq = 0.500 +- 0.000") != std::string::npos);
+  // One point a bin of N(0): its own a, prediction and log ratio.
+  for (int p = 0; p < 4; p++) {
+    char row[160];
+    std::snprintf(row, sizeof row, "| %.1f-%.1f | 1 | %.3f | %.3f | %.3f |", 0.2 * (p + 1), 0.2 * (p + 2),
+                  std::exp(0.1 + N0[p] + 0.5 * q0[p]), total_ce_fit(N0[p]),
+                  (0.1 + N0[p] + 0.5 * q0[p]) / std::log(total_ce_fit(N0[p])));
+    CHECK(md.find(row) != std::string::npos);
+  }
 
   const auto points = table_of(dir + "/out/total_strain_points.csv");
   REQUIRE(points.size() == 4);

@@ -255,6 +255,29 @@ static tdv_status statistics(const rp_sweep *rs, FILE *md, const double *pt, int
   return st;
 }
 
+/* Where the measurement and eq:total-CE part: the points in bins of N(0)
+   of width 0.2 (bin floor(5 N(0)), a value on an edge to the upper bin
+   within 1e-12), each with its mean measured and predicted (fit) aspect
+   ratio and the ratio of their mean log-strains. */
+static void by_order(FILE *md, const double *pt, int np) {
+  fputs("By initial order (window mean against the fitted h):\n\n"
+        "| N(0) | points | a measured | a predicted | ln a / ln a_pred |\n"
+        "|---|---|---|---|---|\n", md);
+  for (int b = 0; b < 5; b++) {
+    double am = 0, ap = 0, lm = 0, lp = 0;
+    int k = 0;
+    for (int i = 0; i < np; i++) {
+      const double *v = pt + (size_t)i * V_COUNT;
+      const int bin = (int)floor(5 * v[V_N0] + 1e-12);
+      if ((bin < 4 ? bin : 4) != b) continue;
+      am += v[M_WINDOW], ap += v[V_FIT], lm += log(v[M_WINDOW]), lp += log(v[V_FIT]), k++;
+    }
+    if (k) fprintf(md, "| %.1f-%.1f | %d | %.3f | %.3f | %.3f |\n", 0.2 * b, 0.2 * (b + 1), k,
+                   am / k, ap / k, lm / lp);
+  }
+  fputc('\n', md);
+}
+
 tdv_status rp_total_strain(rp_sweep *rs, FILE *md, tdv_err *err) {
   const int npoints = tdv_sweep_points(rs->sw);
   double *v = tdvi_calloc((size_t)rs->nruns * V_COUNT + 1, sizeof *v, "report runs", err);
@@ -306,6 +329,7 @@ tdv_status rp_total_strain(rp_sweep *rs, FILE *md, tdv_err *err) {
                 "q(0) moves ln a by %.3f, N(0) by %.3f.\n\n",
             coef[1], se[1], coef[2], se[2], qlo, qhi, Nlo, Nhi, coef[2] * (qhi - qlo),
             coef[1] * (Nhi - Nlo));
+    by_order(md, pt, np);
     fputs("Files: total_strain_runs.csv (every run), total_strain_points.csv (the means), "
           "total_strain_stats.csv (the table above), total_strain.png (phase diagram and "
           "scatter).\n", md);
