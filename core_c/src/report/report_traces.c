@@ -187,27 +187,24 @@ static void headline(const rp_sweep *rs, FILE *md, const point_traces *p, int np
   fprintf(md, "Each point: the mean over its realizations against the mean-field ODEs from "
               "their mean q(0), N(0), q0 the mean q_reset of their last rows, the paper's "
               "sigma_phi = pi/5, c_q = 2.2, fitted threshold and kite factor.  Window for the "
-              "aspect ratio: %g <= t <= %g tau.\n\n", rs->opts->window_start, rs->opts->window_end);
+              "aspect ratio, q and the T1 rate: %g <= t <= %g tau; rms over all rows.\n\n", rs->opts->window_start, rs->opts->window_end);
   fputs("| point | runs | q(0) | N(0) | q0 | a window, measured | a window, mean field | "
         "q window, measured | q window, mean field | "
-        "peak T1 rate, measured (t) | peak gamma, mean field (t) | rms q | rms N |\n"
+        "T1 rate window, measured | gamma window, mean field | rms q | rms N |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n", md);
   for (int i = 0; i < np; i++) {
     const point_traces *q = &p[i];
     const double lo = rs->opts->window_start, hi = rs->opts->window_end;
-    double am, af, qm, qf;
-    int jm = 0, jf = 0;
+    double am, af, qm, qf, gm, gf;
     rp_window_mean(q->t, q->mean[2], q->n, lo, hi, &am);
     rp_window_mean(q->t, q->mf_a, q->n, lo, hi, &af);
     rp_window_mean(q->t, q->mean[0], q->n, lo, hi, &qm);
     rp_window_mean(q->t, q->mf_q, q->n, lo, hi, &qf);
-    for (int j = 1; j < q->n; j++) {
-      if (q->mean[3][j] > q->mean[3][jm]) jm = j;
-      if (q->mf_gamma[j] > q->mf_gamma[jf]) jf = j;
-    }
-    fprintf(md, "| %d | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f (%.2f) | %.3f (%.2f) | %.3f | %.3f |\n",
-            q->point, q->runs, q->q_init, q->N_init, q->q0, am, af, qm, qf, q->mean[3][jm], q->t[jm],
-            q->mf_gamma[jf], q->t[jf], rms(q->mean[0], q->mf_q, q->n), rms(q->mean[1], q->mf_N, q->n));
+    rp_window_mean(q->t, q->mean[3], q->n, lo, hi, &gm);
+    rp_window_mean(q->t, q->mf_gamma, q->n, lo, hi, &gf);
+    fprintf(md, "| %d | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
+            q->point, q->runs, q->q_init, q->N_init, q->q0, am, af, qm, qf, gm, gf,
+            rms(q->mean[0], q->mf_q, q->n), rms(q->mean[1], q->mf_N, q->n));
   }
   fputs("\nThe paper (fig:4): \"good qualitative agreement\" between the mean field (B) and "
         "the simulations (C), \"a single set of effective parameters (q0, sigma_phi)\" for "
