@@ -10,9 +10,9 @@
  * in grey and by colour-blind readers).  The world y axis points up in
  * the image.  Drawing is a function of the inputs only: the same mesh and
  * values give the same bytes (with the same cairo).  Text uses a built-in
- * stroke font (ASCII letters, digits, ". , - + = ( ) / : _ %"; other
- * characters show as a box), so no system font is loaded and a picture
- * does not depend on the fonts a machine has.
+ * stroke font (ASCII letters, digits and the signs src/io/stroke_font.h
+ * lists; other characters show as a box), so no system font is loaded and
+ * a picture does not depend on the fonts a machine has.
  */
 #ifndef TDV_RENDER_H
 #define TDV_RENDER_H
