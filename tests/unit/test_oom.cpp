@@ -7,6 +7,7 @@
 // fault point.
 #include <catch2/catch.hpp>
 
+#include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
@@ -19,10 +20,13 @@ extern "C" {
 #include "tdv/tdv_meanfield.h"
 #include "tdv/tdv_measure.h"
 #include "tdv/tdv_mesh_io.h"
+#include "tdv/tdv_plot.h"
 #include "tdv/tdv_scene.h"
 #include "tdv/tdv_sim.h"
 #include "tdv/tdv_status.h"
+#include "tdv/tdv_sweep.h"
 #include "tdv/tdv_t1.h"
+#include "tdv/tdv_table.h"
 }
 #include "mesh_fixtures.h"
 #include "owners.h"
@@ -186,6 +190,28 @@ TEST_CASE("oom: reading and writing files, kites", "[unit][oom]") {
           tdv_fields_free(f);
           tdv_mesh_io_faces_free(&faces);
           return ok;
+        }) >= 10);
+
+  // A series.csv of a run: the table, the summary's statistics, series.png.
+  const std::string csv = "/tmp/tdv_test_oom_series.csv", png = "/tmp/tdv_test_oom_series.png";
+  {
+    std::ofstream f(csv);
+    f << "step,t,cells,t1_total,t1_rate,q,N,aspect_ratio,elongation\n";
+    for (int k = 0; k <= 20; k++)
+      f << k << "," << 0.05 * k << ",50," << k << ",1," << 0.3 + 0.005 * k << "," << 0.5 - 0.02 * k
+        << "," << 1 + 0.03 * k << "," << 1 + 0.015 * k << "\n";
+  }
+  CHECK(exhaust([&](tdv_err *e) {
+          tdv_table *t = tdv_table_load(csv.c_str(), e);
+          tdv_table_free(t);
+          return t != nullptr;
+        }) >= 3);
+  CHECK(exhaust([&](tdv_err *e) {
+          tdv_sweep_stats st;
+          return tdv_sweep_series_stats(csv.c_str(), 0.1, &st, e) == TDV_OK;
+        }) >= 5);
+  CHECK(exhaust([&](tdv_err *e) {
+          return tdv_plot_series_png(csv.c_str(), png.c_str(), "oom", e) == TDV_OK;
         }) >= 10);
 
   const tdv_geom naive = tdvt::naive_geom();

@@ -74,20 +74,27 @@ static tdv_status measure_run(const rp_sweep *rs, rp_run *r, double *v, tdv_err 
 }
 
 /* ln a = c0 + cN N0 + cq q0 over the points: coefficients and standard
-   errors (NAN when fewer than 4 points or a singular design). */
-static void q_dependence(const double *pt, int np, double coef[3], double se[3]) {
-  gsl_matrix *X, *cov;
-  gsl_vector *y, *c;
-  gsl_multifit_linear_workspace *w;
+   errors (NAN when fewer than 4 points or a singular design).
+   TDV_ENOMEM when GSL's objects cannot be allocated. */
+static tdv_status q_dependence(const double *pt, int np, double coef[3], double se[3],
+                               tdv_err *err) {
+  gsl_matrix *X = NULL, *cov = NULL;
+  gsl_vector *y = NULL, *c = NULL;
+  gsl_multifit_linear_workspace *w = NULL;
   double chisq;
+  tdv_status st = TDV_OK;
   for (int k = 0; k < 3; k++) coef[k] = se[k] = NAN;
-  if (np < 4 || tdvi_alloc_fault()) return;
-  X = gsl_matrix_alloc((size_t)np, 3);
-  cov = gsl_matrix_alloc(3, 3);
-  y = gsl_vector_alloc((size_t)np);
-  c = gsl_vector_alloc(3);
-  w = gsl_multifit_linear_alloc((size_t)np, 3);
-  if (X && cov && y && c && w) {
+  if (np < 4) return TDV_OK;
+  if (!tdvi_alloc_fault()) {
+    X = gsl_matrix_alloc((size_t)np, 3);
+    cov = gsl_matrix_alloc(3, 3);
+    y = gsl_vector_alloc((size_t)np);
+    c = gsl_vector_alloc(3);
+    w = gsl_multifit_linear_alloc((size_t)np, 3);
+  }
+  if (!(X && cov && y && c && w)) {
+    st = TDV_FAIL(err, TDV_ENOMEM, "report: out of memory for the q-dependence fit");
+  } else {
     for (int i = 0; i < np; i++) {
       const double *v = pt + (size_t)i * V_COUNT;
       gsl_matrix_set(X, (size_t)i, 0, 1.0);
@@ -106,6 +113,7 @@ static void q_dependence(const double *pt, int np, double coef[3], double se[3])
   gsl_vector_free(y);
   gsl_vector_free(c);
   gsl_multifit_linear_free(w);
+  return st;
 }
 
 static tdv_status write_table(const rp_sweep *rs, const char *name, const double *v, int n,
@@ -314,13 +322,14 @@ tdv_status rp_total_strain(rp_sweep *rs, FILE *md, tdv_err *err) {
   if (st == TDV_OK) st = write_table(rs, "total_strain_runs.csv", v, nr, rpoint, rrep, err);
   if (st == TDV_OK) st = write_table(rs, "total_strain_points.csv", pt, np, ppoint, NULL, err);
   if (st == TDV_OK) st = statistics(rs, md, pt, np, err);
+  double coef[3], se[3];
+  if (st == TDV_OK) st = q_dependence(pt, np, coef, se, err);
   if (st == TDV_OK) {
-    double coef[3], se[3], qlo = INFINITY, qhi = -INFINITY, Nlo = INFINITY, Nhi = -INFINITY;
+    double qlo = INFINITY, qhi = -INFINITY, Nlo = INFINITY, Nhi = -INFINITY;
     for (int i = 0; i < np; i++) {
       qlo = fmin(qlo, pt[(size_t)i * V_COUNT + V_Q0]), qhi = fmax(qhi, pt[(size_t)i * V_COUNT + V_Q0]);
       Nlo = fmin(Nlo, pt[(size_t)i * V_COUNT + V_N0]), Nhi = fmax(Nhi, pt[(size_t)i * V_COUNT + V_N0]);
     }
-    q_dependence(pt, np, coef, se);
     fprintf(md, "\nThe paper: \"Eq. (total-CE) has a 90%% correlation with the values found in "
                 "the full simulations\" (fig:3B); the goal set for tdv is r >= 0.95.\n\n");
     fprintf(md, "Dependence on q(0) at fixed N(0) (the paper: \"very little\"): least squares "
