@@ -307,14 +307,17 @@ static tdv_status run(const tdv_scene *sc, run_files *rf, int resume, long stop_
   tdv_geom_cgal(&geo, (tdv_predicates)sc->predicates, (tdv_constructions)sc->constructions);
   sim = start(sc, &geo, rf, resume, &mark, err);
   if (!sim) {
-    out->reading_input = resume || sc->initial_kind == TDV_INITIAL_FILE;
+    /* a scene error found only with the mesh built (walls with no cell
+       between them) is bad input too */
+    out->reading_input =
+        resume || sc->initial_kind == TDV_INITIAL_FILE || err->code == TDV_EPARSE;
     return err->code != TDV_OK ? err->code : TDV_EINTERNAL;
   }
   out->have_state = 1;
   row = mark.row;
   out->good_steps = (long)tdv_sim_step_count(sim);
   measured = resume;
-  rf->series = open_csv(rf, "series.csv", tdv_sim_row_header(), rf->series_buf,
+  rf->series = open_csv(rf, "series.csv", tdv_sim_row_header(sim), rf->series_buf,
                         mark.series_bytes, err);
   if (rf->series && sc->events)
     rf->events = open_csv(rf, "events.csv", tdv_events_header(), rf->events_buf,

@@ -95,6 +95,8 @@ static void scene_defaults(void *p) {
   *sc = tdv_scene_default();
   sc->noise = 0.1;
   sc->ring_rate = sc->passive_rate;
+  sc->t1_threshold = 0;
+  sc->t1_refractory = 0;
 }
 
 static const fuzz_target targets[] = {

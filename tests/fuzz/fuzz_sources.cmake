@@ -10,6 +10,8 @@ set(TDV_FUZZ_CORE_SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/cases/kite.c
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/cases/expected.c
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/dynamics/t1.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/dynamics/elastic.c
+    ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/dynamics/elastic_cells.c
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/mesh/mesh.c
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/mesh/mesh_check.c
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src/dynamics/fields.c

@@ -54,4 +54,8 @@ tdv_status tdv_gauge_apply(tdv_mesh *m, const double *xprev,
                            const double *yprev, tdv_gauge_map *map,
                            tdv_err *err);
 
+/** Map n points xy[2n] (x0 y0 x1 y1 ...) by map in place: the elastic
+ *  model's cell vertices follow their tension vertices.  O(n). */
+void tdv_gauge_map_points(const tdv_gauge_map *map, double *xy, tdv_idx n);
+
 #endif /* TDV_GAUGE_H */

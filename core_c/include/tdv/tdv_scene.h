@@ -45,6 +45,22 @@ typedef enum tdv_tension_law_choice {
  *  reference's single k (reference §2.6). */
 #define TDV_SCENE_RING_RATE_DEFAULT (-1.0)
 
+/** Mark "[t1] threshold / refractory not given": they then resolve to the
+ *  model's default (Voronoi: the exact criterion, 0 and 0; elastic: the
+ *  reference's 0.06 and 20 steps, since an in-circle test says nothing
+ *  about elastic cells). */
+#define TDV_SCENE_T1_THRESHOLD_DEFAULT (-1.0)
+#define TDV_SCENE_T1_REFRACTORY_DEFAULT (-1)
+
+typedef enum tdv_cells_model {
+  TDV_CELLS_VORONOI = 0, /* circumcentres (the TDV model) */
+  TDV_CELLS_ELASTIC = 1  /* the elastic energy (tdv_elastic.h) */
+} tdv_cells_model;
+
+/** Where a key was given, for messages about combinations: "path:line:
+ *  [section] key" or "--set section.key"; "" when not given. */
+#define TDV_SCENE_WHERE_MAX 600
+
 typedef struct tdv_scene {
   /* [run] */
   int seed;          /* required; seeds the run's one gsl_rng (mt19937) */
@@ -84,6 +100,23 @@ typedef struct tdv_scene {
   int has_source;
   double source_strength; /* |N_S|, 1/tau */
   double source_angle;    /* axis of N_S, radians */
+  /* [cells] (optional; absent: the Voronoi model, at no cost) */
+  int has_cells;
+  int cells_model;        /* tdv_cells_model */
+  double cells_mu, cells_lambda;  /* shape shear and bulk moduli */
+  double cells_iso, cells_iso_angle; /* anisotropy of S0 and its axis, radians */
+  double cells_angle_penalty;     /* Lambda of 1 - e.t */
+  double cells_eps_shape, cells_eps_angle; /* length mollifiers */
+  double cells_ring_modulus, cells_boundary_modulus; /* moduli pattern */
+  double cells_tol;       /* largest cell-vertex move at convergence */
+  int cells_max_iter;     /* damped Newton iterations before the run fails */
+  /* [walls] (optional, elastic only; absent: free patch) */
+  int has_walls;
+  int walls_kind;         /* 0 slip_y, 1 pinned */
+  double walls_position;  /* slip_y: |y| of the walls */
+  double walls_weight;    /* penalty weight */
+  char elastic_only_where[TDV_SCENE_WHERE_MAX]; /* first elastic-only key given */
+  char walls_position_where[TDV_SCENE_WHERE_MAX]; /* where [walls] position was given */
   /* [output] */
   int pictures;        /* write first.png / final.png (1) or not (0) */
   int events;          /* write events.csv, one row per T1 (1) or not (0) */

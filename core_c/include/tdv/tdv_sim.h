@@ -62,6 +62,13 @@ typedef struct tdv_sim_row {
   /* axes of the flipped edges since the previous row (before the flip,
      tension space): <cos 2 theta>, <sin 2 theta>; 0 without flips */
   double t1_Nx, t1_Ny;
+  /* the elastic model only ([cells] model = elastic; the columns exist
+     only then): the mean isogonal strain (tdv_elastic_iso_strain) and the
+     last cell-shape solve (tdv_elastic_report) */
+  int elastic;             /* 1: the row has the columns below */
+  double iso_strain, iso_angle;
+  double elastic_energy, elastic_residual;
+  int elastic_iterations;
 } tdv_sim_row;
 
 /** Build the initial condition of scene sc (already finished) with the
@@ -104,7 +111,8 @@ typedef enum tdv_sim_stage {
   TDV_STAGE_T1 = 3,
   TDV_STAGE_GAUGE = 4,
   TDV_STAGE_DONE = 5, /* the step is over (also after a failed stage) */
-  TDV_STAGE_COUNT = 6
+  TDV_STAGE_CELLS = 6, /* the elastic cell vertices (after relax, before t1) */
+  TDV_STAGE_COUNT = 7
 } tdv_sim_stage;
 
 /** Called at the start of every stage and once at the end of the step: lets
@@ -170,8 +178,10 @@ const unsigned char *tdv_sim_ring(const tdv_sim *s);
 const double *tdv_sim_cell_vertices(const tdv_sim *s);
 const tdv_ltc *tdv_sim_ltc(const tdv_sim *s);
 
-/** The column names of series.csv, comma-separated, no newline. */
-const char *tdv_sim_row_header(void);
+/** The column names of series.csv of s's model, comma-separated, no
+ *  newline: the elastic model adds iso_strain, iso_angle, elastic_energy,
+ *  elastic_residual, elastic_iterations at the end. */
+const char *tdv_sim_row_header(const tdv_sim *s);
 
 /** Write one row as CSV (%.17g, C locale, '\n'-terminated).  TDV_EIO. */
 tdv_status tdv_sim_row_write(FILE *out, const tdv_sim_row *row, tdv_err *err);

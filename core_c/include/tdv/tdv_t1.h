@@ -77,10 +77,16 @@ typedef struct tdv_t1_opts {
   tdv_idx max_flips; /* cap on flips in one stage; reaching it is TDV_ENOCONV */
   tdv_t1_observer observe; /* NULL: none */
   void *observe_ctx;
+  double *cells;     /* NULL: the Voronoi criterion above.  Non-NULL: the
+                        elastic model's cell vertices [2nf]; a kite flips
+                        iff its signed elastic interface length
+                        (tdv_elastic_interface_length) <= threshold, and
+                        after each flip its two cell vertices get the warm
+                        start of tdv_elastic_after_flip */
 } tdv_t1_opts;
 
 /** Defaults: threshold 0, refractory 0, max_flips 10 * ne at run time when
- *  left 0, no observer. */
+ *  left 0, no observer, the Voronoi criterion (cells NULL). */
 tdv_t1_opts tdv_t1_opts_default(void);
 
 /** What one stage did. */

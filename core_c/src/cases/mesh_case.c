@@ -88,6 +88,7 @@ tdv_status tdv_case_load(const char *dir, tdv_case *c, tdv_err *err) {
     fclose(probe);
     st = load_options(path, &sc, err);
   }
+  if (st == TDV_OK) st = tdv_scene_finish(&sc, err);
   if (st != TDV_OK) {
     tdv_case_free(c);
     return st;

@@ -24,6 +24,10 @@
    0.06 and 20 steps are scene choices). */
 #define TDV_DEFAULT_T1_THRESHOLD 0.0
 #define TDV_DEFAULT_T1_REFRACTORY 0
+/* [t1] in the elastic model ([cells] model = elastic): the reference's
+   signed-length threshold and re-flip ban (reference §4.1). */
+#define TDV_DEFAULT_ELASTIC_T1_THRESHOLD 0.06
+#define TDV_DEFAULT_ELASTIC_T1_REFRACTORY 20
 
 /* [flatten]: area modulus, gradient tolerance relative to the mean target
    (why 1e-10: flatten.c), Newton solves before a step fails; relax, 1/tau:

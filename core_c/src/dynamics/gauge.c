@@ -121,3 +121,8 @@ tdv_status tdv_gauge_apply(tdv_mesh *m, const double *xprev,
   if (map) *map = g;
   return TDV_OK;
 }
+
+void tdv_gauge_map_points(const tdv_gauge_map *map, double *xy, tdv_idx n) {
+  const double c = cos(map->angle), sn = sin(map->angle);
+  for (tdv_idx i = 0; i < n; i++) image(map, c, sn, xy[2 * i], xy[2 * i + 1], xy + 2 * i);
+}

@@ -17,6 +17,7 @@
 #include "internal.h"
 #include "tdv/tdv_checkpoint.h"
 #include "tdv/tdv_cycles.h"
+#include "tdv/tdv_elastic.h"
 #include "tdv/tdv_events.h"
 #include "tdv/tdv_flatten.h"
 #include "tdv/tdv_gauge.h"
@@ -61,6 +62,16 @@ struct tdv_sim {
   double t1_cos_sum, t1_sin_sum; /* cos, sin 2 theta of the listed flips since the row */
   int64_t t1_axes;              /* how many */
   int measured;
+
+  /* the elastic model ([cells] model = elastic): cc is then state */
+  int elastic;
+  tdv_elastic_opts elastic_opts;
+  tdv_elastic_ws *elastic_ws;
+  tdv_elastic_report elastic_report;
+  double *backup_cc;           /* [2nf] cell vertices before the step */
+  double *pins;                /* [2nv] pinned walls: held centroids (NaN: free) */
+  double *centroids;           /* [2nv] scratch of the isogonal strain */
+  double *file_cells;          /* [2nf] kind = file: the file's cell vertices */
 };
 
 /* The checkpoint's blocks beyond the state: the scene it was written with,
@@ -71,7 +82,8 @@ struct tdv_sim {
    checkpoint (tdv_checkpoint.h) in a fixed order: a resumed run reads them
    back into the same places.  A new piece of run state is one line here.
    Workspaces and what is recomputed from these (cell vertices of the
-   Voronoi model, LTCs, the backup of a step) are not state. */
+   Voronoi model, LTCs, the backup of a step) are not state; the elastic
+   model's cell vertices, pins and last solve report are. */
 static tdv_status state_items(tdv_sim *s, tdv_checkpoint_item *it, size_t *n, tdv_err *err) {
   tdv_mesh *m = s->mesh;
   const size_t nv = (size_t)m->nv, ne = (size_t)m->ne, nhe = 2 * ne, nf = (size_t)m->nf;
@@ -113,6 +125,11 @@ static tdv_status state_items(tdv_sim *s, tdv_checkpoint_item *it, size_t *n, td
   STATE("t1_axes.since_row", &s->t1_axes, 1);
   STATE("t1_axes.cos_sum", &s->t1_cos_sum, 1);
   STATE("t1_axes.sin_sum", &s->t1_sin_sum, 1);
+  if (s->elastic) {
+    STATE("elastic.cells", s->cc, 2 * nf);
+    STATE("elastic.pins", s->pins, 2 * nv);
+    STATE("elastic.report", &s->elastic_report, 1);
+  }
 #undef STATE
   *n = k;
   return TDV_OK;
@@ -162,6 +179,27 @@ static void configure(tdv_sim *s) {
   s->t1.threshold = sc->t1_threshold;
   s->t1.refractory = sc->t1_refractory;
   s->t1.observe = sc->events ? tdv_events_observe : NULL;
+  s->elastic = sc->cells_model == TDV_CELLS_ELASTIC;
+  s->elastic_opts = tdv_elastic_opts_default();
+  if (s->elastic) {
+    tdv_elastic_opts *o = &s->elastic_opts;
+    o->mu = sc->cells_mu;
+    o->lambda = sc->cells_lambda;
+    o->iso = sc->cells_iso;
+    o->iso_angle = sc->cells_iso_angle;
+    o->angle_penalty = sc->cells_angle_penalty;
+    o->eps_shape = sc->cells_eps_shape;
+    o->eps_angle = sc->cells_eps_angle;
+    o->ring_modulus = sc->cells_ring_modulus;
+    o->boundary_modulus = sc->cells_boundary_modulus;
+    o->tol = sc->cells_tol;
+    o->max_iter = sc->cells_max_iter;
+    o->walls = !sc->has_walls ? TDV_WALLS_NONE
+               : sc->walls_kind == 0 ? TDV_WALLS_SLIP_Y
+                                     : TDV_WALLS_PINNED;
+    o->wall_position = sc->walls_position;
+    o->wall_weight = sc->walls_weight;
+  }
 }
 
 /* The initial tension triangulation, its tensions and its boundary ring:
@@ -173,7 +211,9 @@ static tdv_status build_initial(tdv_sim *s, tdv_err *err) {
     tdv_mesh_io_faces faces;
     tdv_status st = tdv_mesh_io_read(sc->file, &s->mesh, &s->fields, &faces, err);
     s->ring = faces.ring;
+    s->file_cells = faces.cell_vertices;
     faces.ring = NULL;
+    faces.cell_vertices = NULL;
     tdv_mesh_io_faces_free(&faces);
     /* a dynamic ring is the current topology's, whatever the file holds */
     if (st == TDV_OK && sc->ring == TDV_RING_DYNAMIC) tdv_tension_ring(s->mesh, s->ring);
@@ -220,6 +260,15 @@ static tdv_status alloc_workspaces(tdv_sim *s, tdv_err *err) {
   if (!s->backup_fields || !s->flatten_ws || !s->measure || !s->t1_ws || !s->cycles || !s->lbar ||
       !s->last_flip || !s->cc || !s->flipped)
     return TDV_ENOMEM;
+  if (s->elastic) {
+    s->elastic_ws = tdv_elastic_ws_alloc(m, err);
+    s->backup_cc = tdvi_calloc(2 * (size_t)m->nf, sizeof *s->backup_cc, "cell vertices", err);
+    s->pins = tdvi_calloc(2 * (size_t)m->nv, sizeof *s->pins, "pinned cells", err);
+    s->centroids = tdvi_calloc(2 * (size_t)m->nv, sizeof *s->centroids, "cell centroids", err);
+    if (!s->elastic_ws || !s->backup_cc || !s->pins || !s->centroids) return TDV_ENOMEM;
+    for (size_t i = 0; i < 2 * (size_t)m->nv; i++) s->pins[i] = NAN;
+    s->t1.cells = s->cc;
+  }
   if (s->scene.events) {
     if (!(s->events = tdv_events_alloc(m->ne, s->cycles, s->geo, err))) return TDV_ENOMEM;
     s->t1.observe_ctx = s->events;
@@ -248,6 +297,38 @@ static tdv_sim *sim_new(const tdv_scene *sc, const tdv_geom *geo, tdv_err *err) 
   return s;
 }
 
+/* The problem of the cell-shape solve in the current state. */
+static tdv_elastic_problem elastic_problem(const tdv_sim *s) {
+  tdv_elastic_problem p = {s->mesh, s->ring, s->pins, &s->elastic_opts};
+  return p;
+}
+
+/* The elastic model's first cell vertices: a mesh file's as they are (a
+   restart continues with them), otherwise the solve from the
+   circumcentres; then the cells pinned walls hold, and the check that
+   slip walls leave cells between them (a scene error: exit 2). */
+static tdv_status initial_cells(tdv_sim *s, tdv_err *err) {
+  const tdv_mesh *m = s->mesh;
+  const tdv_elastic_problem p = elastic_problem(s);
+  tdv_status st = TDV_OK;
+  if (s->file_cells)
+    memcpy(s->cc, s->file_cells, 2 * (size_t)m->nf * sizeof *s->cc);
+  else if ((st = tdv_voronoi_vertices(m, s->geo, s->cc, err)) == TDV_OK)
+    st = tdv_elastic_solve(s->elastic_ws, &p, s->geo, s->cc, &s->elastic_report, err);
+  if (st != TDV_OK) return st;
+  if (s->elastic_opts.walls == TDV_WALLS_PINNED) {
+    tdv_idx n;
+    tdv_elastic_pin(m, s->cc, s->pins, &n);
+  }
+  if (s->elastic_opts.walls == TDV_WALLS_SLIP_Y &&
+      tdv_elastic_cells_inside(m, s->cc, s->elastic_opts.wall_position) == 0)
+    return TDV_FAIL(err, TDV_EPARSE, "%s: [walls] position %g leaves no cell inside the walls",
+                    s->scene.walls_position_where[0] ? s->scene.walls_position_where
+                                                     : s->scene.path,
+                    s->elastic_opts.wall_position);
+  return TDV_OK;
+}
+
 tdv_sim *tdv_sim_alloc(const tdv_scene *sc, const tdv_geom *geo, tdv_err *err) {
   tdv_sim *s = sim_new(sc, geo, err);
   tdv_status st;
@@ -255,7 +336,9 @@ tdv_sim *tdv_sim_alloc(const tdv_scene *sc, const tdv_geom *geo, tdv_err *err) {
   st = build_initial(s, err);
   if (st == TDV_OK) st = tdv_tension_opts_check(&s->tension, err);
   if (st == TDV_OK) st = tdv_flatten_opts_check(&s->flatten, err);
+  if (st == TDV_OK && s->elastic) st = tdv_elastic_opts_check(&s->elastic_opts, err);
   if (st == TDV_OK) st = alloc_workspaces(s, err);
+  if (st == TDV_OK && s->elastic) st = initial_cells(s, err);
   if (st != TDV_OK) {
     tdv_sim_free(s);
     return NULL;
@@ -280,6 +363,11 @@ void tdv_sim_free(tdv_sim *s) {
   free(s->cc);
   free(s->flipped);
   tdv_events_free(s->events);
+  tdv_elastic_ws_free(s->elastic_ws);
+  free(s->backup_cc);
+  free(s->pins);
+  free(s->centroids);
+  free(s->file_cells);
   free(s);
 }
 
@@ -348,6 +436,7 @@ static tdv_status stage_failed(tdv_sim *s, const char *stage, tdv_status st, tdv
     err->code = st;
   }
   copy_state(s->mesh, s->fields, s->backup, s->backup_fields);
+  if (s->elastic) memcpy(s->cc, s->backup_cc, 2 * (size_t)s->mesh->nf * sizeof *s->cc);
   s->nflipped = 0;
   if (s->events) tdv_events_start(s->events, s->step, (double)s->step * s->scene.dt);
   enter_stage(s, TDV_STAGE_DONE);
@@ -360,6 +449,7 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
   tdv_gauge_map map;
   tdv_status st;
   copy_state(s->backup, s->backup_fields, s->mesh, s->fields);
+  if (s->elastic) memcpy(s->backup_cc, s->cc, 2 * (size_t)s->mesh->nf * sizeof *s->cc);
 
   enter_stage(s, TDV_STAGE_TENSION);
   /* 1. Feedback on each triangle's own half-edge tensions (eq:tension-dyn);
@@ -382,11 +472,21 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
   enter_stage(s, TDV_STAGE_RELAX);
   st = tdv_flatten_relax(s->mesh, s->fields, s->scene.relax, s->scene.dt, err);
   if (st != TDV_OK) return stage_failed(s, "relax", st, err);
-  /* 4. The dual (cell vertices) depends on the positions alone: it is built
-        when the state is measured; step 5 decides on the same positions
-        with the exact in-circle predicate, which is the sign of the Voronoi
-        interface length (eq:Delaunay). */
-  /* 5. T1s: most negative interface first, handover onto the new edge. */
+  /* 4. Cell vertices.  Voronoi: the dual depends on the positions alone,
+        so it is built when the state is measured; step 5 decides on the
+        same positions with the exact in-circle predicate, the sign of the
+        Voronoi interface length (eq:Delaunay).  Elastic: the cell vertices
+        minimise the shape, angle and wall energy with the tension
+        vertices fixed, warm-started from the previous step's. */
+  if (s->elastic) {
+    const tdv_elastic_problem p = elastic_problem(s);
+    enter_stage(s, TDV_STAGE_CELLS);
+    st = tdv_elastic_solve(s->elastic_ws, &p, s->geo, s->cc, &s->elastic_report, err);
+    if (st != TDV_OK) return stage_failed(s, "cells", st, err);
+  }
+  /* 5. T1s: most negative interface first, handover onto the new edge;
+        elastic: on the signed elastic interface, the flipped kite's two
+        cell vertices rotated by 90 degrees as the next solve's start. */
   enter_stage(s, TDV_STAGE_T1);
   if (s->events) tdv_events_start(s->events, s->step + 1, (double)(s->step + 1) * s->scene.dt);
   st = tdv_t1_stage(s->mesh, s->fields, s->geo, &s->t1, s->step + 1, s->last_flip, s->flipped,
@@ -397,6 +497,7 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
   enter_stage(s, TDV_STAGE_GAUGE);
   st = tdv_gauge_apply(s->mesh, s->backup->x, s->backup->y, &map, err);
   if (st != TDV_OK) return stage_failed(s, "gauge", st, err);
+  if (s->elastic) tdv_gauge_map_points(&map, s->cc, s->mesh->nf);
   /* The faces this step's flips recreated end one T1 cycle and start the
      next; the last thing that can fail, so a failure leaves the ring and
      the cycles as they were. */
@@ -416,7 +517,7 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
 tdv_status tdv_sim_measure(tdv_sim *s, tdv_sim_row *row, tdv_err *err) {
   tdv_measure ms;
   tdv_patch_shape patch;
-  tdv_status st = tdv_voronoi_vertices(s->mesh, s->geo, s->cc, err);
+  tdv_status st = tdv_sim_update_cells(s, err);
   double interval;
   if (st == TDV_OK) st = tdv_measure_take(s->measure, s->mesh, s->geo, s->cc, !s->measured, &ms, err);
   if (st == TDV_OK) st = tdv_measure_patch(s->mesh, s->ring, &patch, err);
@@ -449,6 +550,14 @@ tdv_status tdv_sim_measure(tdv_sim *s, tdv_sim_row *row, tdv_err *err) {
     row->t1_Nx = s->t1_cos_sum / (double)s->t1_axes;
     row->t1_Ny = s->t1_sin_sum / (double)s->t1_axes;
   }
+  if (s->elastic) {
+    row->elastic = 1;
+    row->bowties = tdv_elastic_bowties(s->mesh, s->cc, s->geo);
+    tdv_elastic_iso_strain(s->mesh, s->cc, s->centroids, &row->iso_strain, &row->iso_angle);
+    row->elastic_energy = s->elastic_report.energy;
+    row->elastic_residual = s->elastic_report.residual;
+    row->elastic_iterations = s->elastic_report.iterations;
+  }
   s->t1_cos_sum = s->t1_sin_sum = 0;
   s->t1_axes = 0;
   s->t1_since_row = 0;
@@ -458,21 +567,30 @@ tdv_status tdv_sim_measure(tdv_sim *s, tdv_sim_row *row, tdv_err *err) {
   return TDV_OK;
 }
 
-const char *tdv_sim_row_header(void) {
-  return "step,t,cells,t1_total,t1_rate,q,N,Q,theta,elongation,aspect_ratio,bowties,"
-         "flatten_residual,flatten_iterations,t1_refused,perimeter,isoperimetric,ring_fraction,"
-         "boundary_active,boundary_obtuse,boundary_angle,t1_cycles,q_reset,t1_Nx,t1_Ny";
+#define ROW_COLUMNS                                                                             \
+  "step,t,cells,t1_total,t1_rate,q,N,Q,theta,elongation,aspect_ratio,bowties,"                  \
+  "flatten_residual,flatten_iterations,t1_refused,perimeter,isoperimetric,ring_fraction,"       \
+  "boundary_active,boundary_obtuse,boundary_angle,t1_cycles,q_reset,t1_Nx,t1_Ny"
+
+const char *tdv_sim_row_header(const tdv_sim *s) {
+  return s && s->elastic ? ROW_COLUMNS
+         ",iso_strain,iso_angle,elastic_energy,elastic_residual,elastic_iterations"
+                         : ROW_COLUMNS;
 }
 
 tdv_status tdv_sim_row_write(FILE *out, const tdv_sim_row *r, tdv_err *err) {
   int n = fprintf(out,
                   "%lld,%.17g,%d,%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%d,%d,"
-                  "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%lld,%.17g,%.17g,%.17g\n",
+                  "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%lld,%.17g,%.17g,%.17g",
                   (long long)r->step, r->t, r->cells, (long long)r->t1_total, r->t1_rate, r->q,
                   r->N, r->Q, r->theta, r->elongation, r->aspect_ratio, r->bowties,
                   r->flatten_residual, r->flatten_iterations, r->t1_refused, r->perimeter,
                   r->isoperimetric, r->ring_fraction, r->boundary_active, r->boundary_obtuse,
                   r->boundary_angle, (long long)r->t1_cycles, r->q_reset, r->t1_Nx, r->t1_Ny);
+  if (n >= 0 && r->elastic)
+    n = fprintf(out, ",%.17g,%.17g,%.17g,%.17g,%d", r->iso_strain, r->iso_angle,
+                r->elastic_energy, r->elastic_residual, r->elastic_iterations);
+  if (n >= 0) n = fputc('\n', out) == EOF ? -1 : 0;
   if (n < 0) return TDV_FAIL(err, TDV_EIO, "series: write failed");
   return TDV_OK;
 }
@@ -483,7 +601,8 @@ const tdv_event *tdv_sim_last_events(const tdv_sim *s, tdv_idx *n) {
 }
 
 tdv_status tdv_sim_update_cells(tdv_sim *s, tdv_err *err) {
-  return tdv_voronoi_vertices(s->mesh, s->geo, s->cc, err);
+  /* the elastic cell vertices are state, kept up to date by the step */
+  return s->elastic ? TDV_OK : tdv_voronoi_vertices(s->mesh, s->geo, s->cc, err);
 }
 
 /* ---- checkpoint and resume ---------------------------------------------- */

@@ -16,6 +16,7 @@
 
 #include "defaults.h"
 #include "internal.h"
+#include "tdv/tdv_elastic.h"
 #include "tdv/tdv_t1.h"
 #include "tdv/tdv_voronoi.h"
 
@@ -181,6 +182,7 @@ tdv_t1_opts tdv_t1_opts_default(void) {
   o.max_flips = 0;
   o.observe = NULL;
   o.observe_ctx = NULL;
+  o.cells = NULL;
   return o;
 }
 
@@ -296,6 +298,7 @@ typedef struct stage {
   int refractory;
   int64_t step;
   int64_t *last_flip;      /* [ne] or NULL */
+  double *cells;           /* [2nf] elastic cell vertices, or NULL */
   tdv_t1_observer observe; /* or NULL */
   void *observe_ctx;
   unsigned char *refused;  /* [ne]: refused by the mesh in this stage */
@@ -324,8 +327,15 @@ static tdv_status consider(stage *s, tdv_idx e, tdv_err *err) {
     heap_remove(s->h, e);
     return TDV_OK;
   }
-  st = judge(s->m, e, s->geo, s->threshold, &flips, &ell, err);
-  if (st != TDV_OK) return st;
+  if (s->cells) {
+    /* The elastic interface: an in-circle test says nothing of it. */
+    ell = tdv_elastic_interface_length(s->m, s->cells, e, s->geo);
+    if (!isfinite(ell))
+      return TDV_FAIL(err, TDV_ERANGE, "t1: elastic interface of edge %d is not finite", (int)e);
+    flips = ell <= s->threshold;
+  } else if ((st = judge(s->m, e, s->geo, s->threshold, &flips, &ell, err)) != TDV_OK) {
+    return st;
+  }
   if (flips)
     heap_set(s->h, e, ell);
   else
@@ -365,6 +375,8 @@ static tdv_status check_stage_args(const tdv_mesh *m, const tdv_fields *f,
                                    tdv_idx flipped_cap, tdv_err *err) {
   if (!m || !geo || !geo->incircle || !geo->orient2d || !opt)
     return TDV_FAIL(err, TDV_EINVAL, "t1: NULL mesh, geometry or options");
+  if (opt->cells && !geo->cross_sign)
+    return TDV_FAIL(err, TDV_EINVAL, "t1: the elastic criterion needs geo->cross_sign");
   if (!threshold_ok(opt->threshold) || opt->refractory < 0 ||
       opt->max_flips < 0)
     return TDV_FAIL(err, TDV_EINVAL,
@@ -409,6 +421,7 @@ static tdv_status flip_one(stage *s, tdv_idx e, tdv_t1_report *rep,
   s->recent[rep->flips % T1_RECENT] = e;
   rep->flips++;
   if (s->last_flip) s->last_flip[e] = s->step;
+  if (s->cells) tdv_elastic_after_flip(s->m, e, s->cells);
   if (s->observe && (st = s->observe(s->observe_ctx, s->m, s->f, e, 0, err)) != TDV_OK)
     return st;
   return reconsider(s, e, err);
@@ -442,6 +455,7 @@ tdv_status tdv_t1_stage(tdv_mesh *m, tdv_fields *f, const tdv_geom *geo,
   s.refractory = opt->refractory;
   s.step = step;
   s.last_flip = last_flip;
+  s.cells = opt->cells;
   s.observe = opt->observe;
   s.observe_ctx = opt->observe_ctx;
   s.h = &ws->h;

@@ -7,10 +7,12 @@
  */
 #include <math.h>
 #include <stddef.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "defaults.h"
 #include "internal.h"
+#include "tdv/tdv_elastic.h"
 #include "tdv/tdv_flatten.h"
 #include "tdv/tdv_scene.h"
 
@@ -22,6 +24,8 @@ static const char *const ring_modes[] = {"static", "dynamic", NULL};
 static const char *const boundary_targets[] = {"mean", "face", NULL};
 static const char *const predicate_modes[] = {"exact", "naive", NULL};
 static const char *const construction_modes[] = {"double", "exact", NULL};
+static const char *const cells_models[] = {"voronoi", "elastic", NULL};
+static const char *const walls_kinds[] = {"slip_y", "pinned", NULL};
 
 static const tdv_ini_section sections[] = {
     {"run", TDV_INI_ALWAYS, "seed, duration and output cadence"},
@@ -32,6 +36,8 @@ static const tdv_ini_section sections[] = {
     {"flatten", TDV_INI_ALWAYS, "least-squares flattening and relaxation"},
     {"geometry", TDV_INI_ALWAYS, "predicates and constructions (DESIGN 2)"},
     {"source", OFF(has_source), "external nematic source, PAPER: eq:tension-dyn-source"},
+    {"cells", OFF(has_cells), "cell vertices: Voronoi, or the elastic energy (tdv_elastic.h)"},
+    {"walls", OFF(has_walls), "walls of the elastic model (absent: free patch)"},
     {"output", TDV_INI_ALWAYS, "what a run writes besides series.csv and final.mesh"},
 };
 
@@ -89,6 +95,36 @@ static const tdv_ini_key keys[] = {
     {"source", "strength", TDV_INI_DOUBLE, OFF(source_strength), 0, 100, NULL, 0,
      "magnitude of the nematic source N_S, 1/tau"},
     {"source", "angle", TDV_INI_DOUBLE, OFF(source_angle), -7, 7, NULL, 0, "axis of N_S, radians"},
+    {"cells", "model", TDV_INI_CHOICE, OFF(cells_model), 0, 0, cells_models, 0,
+     "voronoi (circumcentres) | elastic (shape energy + angle penalty)"},
+    {"cells", "mu", TDV_INI_DOUBLE, OFF(cells_mu), 0, 1e6, NULL, 0,
+     "shear modulus of the shape term mu sum (S - S0)_ab^2"},
+    {"cells", "lambda", TDV_INI_DOUBLE, OFF(cells_lambda), 0, 1e6, NULL, 0,
+     "bulk modulus of the shape term lambda (tr(S - S0))^2"},
+    {"cells", "iso", TDV_INI_DOUBLE, OFF(cells_iso), -0.99, 0.99, NULL, 0,
+     "isogonal bias: S0 = sqrt3 R diag(1 - iso, 1 + iso) R^T"},
+    {"cells", "iso_angle", TDV_INI_DOUBLE, OFF(cells_iso_angle), -7, 7, NULL, 0,
+     "angle of R in S0, radians (0: cells elongate along y)"},
+    {"cells", "angle_penalty", TDV_INI_DOUBLE, OFF(cells_angle_penalty), 0, 1e9, NULL, 0,
+     "Lambda of the angle penalty Lambda (1 - e.t) per interior edge"},
+    {"cells", "eps_shape", TDV_INI_DOUBLE, OFF(cells_eps_shape), 1e-12, 1, NULL, 0,
+     "eps0: l l^T / sqrt(|l|^2 + eps0^2) in the shape tensor"},
+    {"cells", "eps_angle", TDV_INI_DOUBLE, OFF(cells_eps_angle), 1e-12, 1, NULL, 0,
+     "eps1: the interface normalised by sqrt(|u|^2 + eps1^2)"},
+    {"cells", "ring_modulus", TDV_INI_DOUBLE, OFF(cells_ring_modulus), 0, 1e6, NULL, 0,
+     "factor on the moduli of cells with a ring face"},
+    {"cells", "boundary_modulus", TDV_INI_DOUBLE, OFF(cells_boundary_modulus), 0, 1e6, NULL, 0,
+     "further factor on cells with a face touching the boundary"},
+    {"cells", "tol", TDV_INI_DOUBLE, OFF(cells_tol), 1e-15, 1, NULL, 0,
+     "converged when no cell vertex moves more than this in a step"},
+    {"cells", "max_iter", TDV_INI_INT, OFF(cells_max_iter), 1, 100000, NULL, 0,
+     "damped Newton iterations before the run fails"},
+    {"walls", "kind", TDV_INI_CHOICE, OFF(walls_kind), 0, 0, walls_kinds, TDV_INI_REQUIRED,
+     "slip_y (penalty beyond y = +-position) | pinned (boundary cells held)"},
+    {"walls", "position", TDV_INI_DOUBLE, OFF(walls_position), 0, 1e6, NULL, 0,
+     "slip_y: |y| of the two walls, tension units"},
+    {"walls", "weight", TDV_INI_DOUBLE, OFF(walls_weight), 0, 1e12, NULL, 0,
+     "penalty weight of the walls (a mean over the cells)"},
     {"output", "pictures", TDV_INI_INT, OFF(pictures), 0, 1, NULL, 0,
      "1: write first.png and final.png"},
     {"output", "events", TDV_INI_INT, OFF(events), 0, 1, NULL, 0,
@@ -121,8 +157,8 @@ tdv_scene tdv_scene_default(void) {
   sc.passive_rate = TDV_DEFAULT_PASSIVE_RATE;
   sc.ring_rate = TDV_SCENE_RING_RATE_DEFAULT;
   sc.ring = TDV_RING_STATIC;
-  sc.t1_threshold = TDV_DEFAULT_T1_THRESHOLD;
-  sc.t1_refractory = TDV_DEFAULT_T1_REFRACTORY;
+  sc.t1_threshold = TDV_SCENE_T1_THRESHOLD_DEFAULT;
+  sc.t1_refractory = TDV_SCENE_T1_REFRACTORY_DEFAULT;
   sc.relax = TDV_DEFAULT_RELAX;
   sc.mu_area = TDV_DEFAULT_MU_AREA;
   sc.mu_collapse = TDV_DEFAULT_MU_COLLAPSE;
@@ -134,6 +170,26 @@ tdv_scene tdv_scene_default(void) {
   sc.has_source = 0;
   sc.source_strength = 0;
   sc.source_angle = 0;
+  {
+    const tdv_elastic_opts el = tdv_elastic_opts_default();
+    sc.has_cells = 0;
+    sc.cells_model = TDV_CELLS_VORONOI;
+    sc.cells_mu = el.mu;
+    sc.cells_lambda = el.lambda;
+    sc.cells_iso = el.iso;
+    sc.cells_iso_angle = el.iso_angle;
+    sc.cells_angle_penalty = el.angle_penalty;
+    sc.cells_eps_shape = el.eps_shape;
+    sc.cells_eps_angle = el.eps_angle;
+    sc.cells_ring_modulus = el.ring_modulus;
+    sc.cells_boundary_modulus = el.boundary_modulus;
+    sc.cells_tol = el.tol;
+    sc.cells_max_iter = el.max_iter;
+    sc.has_walls = 0;
+    sc.walls_kind = 0;
+    sc.walls_position = el.wall_position;
+    sc.walls_weight = el.wall_weight;
+  }
   sc.pictures = 1;
   sc.events = 0;
   sc.frames = 0;
@@ -149,6 +205,12 @@ static void resolve_defaults(tdv_scene *sc) {
     sc->noise = sc->initial_kind == TDV_INITIAL_HARD_DISKS ? TDV_DEFAULT_DISK_NOISE
                                                            : TDV_DEFAULT_LATTICE_NOISE;
   if (sc->ring_rate == TDV_SCENE_RING_RATE_DEFAULT) sc->ring_rate = sc->passive_rate;
+  if (sc->t1_threshold == TDV_SCENE_T1_THRESHOLD_DEFAULT)
+    sc->t1_threshold = sc->cells_model == TDV_CELLS_ELASTIC ? TDV_DEFAULT_ELASTIC_T1_THRESHOLD
+                                                            : TDV_DEFAULT_T1_THRESHOLD;
+  if (sc->t1_refractory == TDV_SCENE_T1_REFRACTORY_DEFAULT)
+    sc->t1_refractory = sc->cells_model == TDV_CELLS_ELASTIC ? TDV_DEFAULT_ELASTIC_T1_REFRACTORY
+                                                             : TDV_DEFAULT_T1_REFRACTORY;
 }
 
 /* The combination checks of tdv_scene_finish. */
@@ -159,17 +221,57 @@ static tdv_status validate(const tdv_scene *sc, tdv_err *err) {
   if (sc->initial_kind == TDV_INITIAL_FILE && sc->file[0] == '\0')
     return TDV_FAIL(err, TDV_EPARSE, "scene %s: [initial] kind = file needs [initial] file",
                     sc->path);
+  if (sc->elastic_only_where[0] && sc->cells_model != TDV_CELLS_ELASTIC)
+    return TDV_FAIL(err, TDV_EPARSE, "scene %s: %s needs [cells] model = elastic", sc->path,
+                    sc->elastic_only_where);
   return TDV_OK;
 }
 
+/* Keys that mean something only in the elastic model: every key of
+   [cells] but model, and every key of [walls]. */
+static int elastic_only(const char *section, const char *key) {
+  return !strcmp(section, "walls") || (!strcmp(section, "cells") && strcmp(key, "model"));
+}
+
+/* After loading: where the first elastic-only key and [walls] position
+   were given (the earliest line), for tdv_scene_finish and the run. */
+static void note_places(tdv_scene *sc, const char *path, const int *lines) {
+  int first = 0;
+  for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
+    if (!lines[i]) continue;
+    if (elastic_only(keys[i].section, keys[i].name) && (!first || lines[i] < first)) {
+      first = lines[i];
+      snprintf(sc->elastic_only_where, sizeof sc->elastic_only_where, "%s:%d: [%s] %s", path,
+               lines[i], keys[i].section, keys[i].name);
+    }
+    if (!strcmp(keys[i].section, "walls") && !strcmp(keys[i].name, "position"))
+      snprintf(sc->walls_position_where, sizeof sc->walls_position_where, "%s:%d: [walls] position",
+               path, lines[i]);
+  }
+}
+
 tdv_status tdv_scene_load(const char *path, tdv_scene *sc, tdv_err *err) {
-  tdv_status s = tdv_ini_load_file(path, &schema, sc, NULL, err);
-  if (s == TDV_OK) sc->path = path;
-  return s;
+  int lines[sizeof keys / sizeof keys[0]] = {0};
+  tdv_status s = tdv_ini_load_file(path, &schema, sc, lines, err);
+  if (s != TDV_OK) return s;
+  sc->path = path;
+  note_places(sc, path, lines);
+  return TDV_OK;
 }
 
 tdv_status tdv_scene_set(tdv_scene *sc, const char *assignment, tdv_err *err) {
-  return tdv_ini_set(assignment, &schema, sc, err);
+  /* The section and key as tdv_ini_set reads them: the first '.' ends the
+     section, blanks around the parts are ignored. */
+  char section[64] = "", key[64] = "";
+  tdv_status s = tdv_ini_set(assignment, &schema, sc, err);
+  if (s != TDV_OK) return s;
+  if (sscanf(assignment, " %63[^.= ] . %63[^= ]", section, key) == 2) {
+    if (elastic_only(section, key) && !sc->elastic_only_where[0])
+      snprintf(sc->elastic_only_where, sizeof sc->elastic_only_where, "--set %s.%s", section, key);
+    if (!strcmp(section, "walls") && !strcmp(key, "position"))
+      snprintf(sc->walls_position_where, sizeof sc->walls_position_where, "--set walls.position");
+  }
+  return TDV_OK;
 }
 
 tdv_status tdv_scene_finish(tdv_scene *sc, tdv_err *err) {
