@@ -261,8 +261,9 @@ TEST_CASE("tdv run --stop-after and --resume: byte-identical outputs, whatever t
   // The stops chain (stopped, resumed, stopped again, resumed to the end).
   // The scenes cover the state a checkpoint must carry: the static ring and
   // the dynamic one, the code's threshold criterion with its refractory
-  // clocks, hard disks, and a start from a mesh file (whose edge ids are
-  // canonical at t = 0 but not after flips).
+  // clocks, hard disks, the elastic model (free and pinned), and a start
+  // from a mesh file (whose edge ids are canonical at t = 0 but not after
+  // flips).
   const std::string lattice = "kind = lattice\nnx = 12\nny = 10\nshear = 0.3";
   struct variant {
     std::string name, run, initial, more;
@@ -271,6 +272,12 @@ TEST_CASE("tdv run --stop-after and --resume: byte-identical outputs, whatever t
       {"code_rule", "duration = 0.6\noutput_every = 10", lattice,
        "[t1]\nthreshold = 0.06\nrefractory = 20\n[passive]\nring = dynamic\n"},
       {"disks", "duration = 0.4\noutput_every = 10", "kind = hard_disks\nnx = 10\nny = 8", ""},
+      // the elastic model: its cell vertices, pins and last solve report
+      // are run state (the warm start of every solve)
+      {"elastic", "duration = 0.4\noutput_every = 10", lattice,
+       "[cells]\nmodel = elastic\niso = 0.2\n"},
+      {"elastic_pinned", "duration = 0.4\noutput_every = 10", lattice,
+       "[cells]\nmodel = elastic\n[walls]\nkind = pinned\n"},
   };
   for (const variant &v : variants) {
     INFO(v.name);

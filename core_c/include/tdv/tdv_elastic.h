@@ -77,7 +77,7 @@ typedef struct tdv_elastic_opts {
 
 /** The defaults above; walls none, wall_position 0, wall_weight 5000,
  *  tol 1e-6 (a millionth of a unit tension edge: the energy is then
- *  converged to about 1e-14 relative), max_iter 200. */
+ *  converged to about 1e-14 relative), max_iter 1000. */
 tdv_elastic_opts tdv_elastic_opts_default(void);
 
 /** TDV_EINVAL naming the first parameter out of its domain: a negative or
@@ -149,13 +149,14 @@ tdv_status tdv_elastic_hessian_apply(tdv_elastic_ws *ws, const tdv_elastic_probl
  *  iteration solves (K + d I) dx = -J^T rho, K the Hessian model (J^T J
  *  and the curvature rows, tdv_elastic_hessian_apply), by geo->lsq_solve
  *  (a sparse Cholesky in the bridge), in the sum form Nc E, whose
- *  curvature per unknown does not
- *  depend on the patch size; a step that lowers the energy is taken and d
- *  divided by 10 (not below 1e-9), one that does not is refused and d
- *  multiplied by 10.  Converged when an accepted step moves no vertex more
- *  than opt->tol.  Errors: those of tdv_elastic_energy; TDV_ENOCONV after
+ *  curvature per unknown does not depend on the patch size; d is relative
+ *  to the model's largest diagonal entry, starts at 1e-8, and a step that
+ *  lowers the energy is taken and d divided by 10 (not below 1e-11), one
+ *  that does not is refused and d multiplied by 10.
+ *  Converged when a step moves no vertex more than opt->tol (it is taken
+ *  when it lowers the energy).  Errors: those of tdv_elastic_energy; TDV_ENOCONV after
  *  opt->max_iter iterations (r then holds the last accepted iterate) or
- *  when d exceeds 1e12 without a decrease; the codes of geo->lsq_solve
+ *  when d exceeds 1e8 without a decrease; the codes of geo->lsq_solve
  *  and geo->circumcenter.  rep may be NULL.  Cost per iteration: one
  *  sparse factorisation of 2 x (free faces) unknowns. */
 tdv_status tdv_elastic_solve(tdv_elastic_ws *ws, const tdv_elastic_problem *p,

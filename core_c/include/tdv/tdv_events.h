@@ -59,6 +59,12 @@ typedef struct tdv_events tdv_events;
 tdv_events *tdv_events_alloc(tdv_idx cap, const tdv_cycles *cycles, const tdv_geom *geo,
                              tdv_err *err);
 
+/** The elastic model: the length column is the signed elastic interface
+ *  of the cell vertices cells[2nf] (kept by pointer;
+ *  tdv_elastic_interface_length) instead of the Voronoi one.  NULL: the
+ *  Voronoi interface (the default). */
+void tdv_events_use_cells(tdv_events *ev, const double *cells);
+
 /** Free; NULL is a no-op. */
 void tdv_events_free(tdv_events *ev);
 

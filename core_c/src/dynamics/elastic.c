@@ -14,13 +14,17 @@
 #include "elastic_internal.h"
 #include "internal.h"
 
-/* Levenberg-Marquardt damping, in the sum form (curvature per unknown of
-   order 1 for the shape term, of order Lambda for the angle penalty): it
-   starts as a Gauss-Newton step, and a rejected step raises it tenfold;
-   past LM_DAMPING_MAX no descent is left to find in double arithmetic. */
-#define LM_DAMPING_START 1e-6
-#define LM_DAMPING_MIN 1e-9
-#define LM_DAMPING_MAX 1e12
+/* Levenberg-Marquardt damping d, relative to the largest diagonal entry of
+   the model (the stiffest unknown): it starts as an almost undamped
+   Newton step, a rejected step raises it tenfold and an accepted one
+   lowers it tenfold.  Its floor keeps the model's exact null modes (a
+   common translation of a free patch) an eigenvalue d well above the
+   bridge's test for a numerically singular matrix (pivot ratio about
+   1e-13); past LM_DAMPING_MAX no descent is left to find in double
+   arithmetic. */
+#define LM_DAMPING_START 1e-8
+#define LM_DAMPING_MIN 1e-11
+#define LM_DAMPING_MAX 1e8
 
 tdv_elastic_opts tdv_elastic_opts_default(void) {
   tdv_elastic_opts o;
@@ -37,7 +41,7 @@ tdv_elastic_opts tdv_elastic_opts_default(void) {
   o.wall_position = 0.0;
   o.wall_weight = 5000.0;
   o.tol = 1e-6;
-  o.max_iter = 200;
+  o.max_iter = 1000;
   return o;
 }
 
@@ -437,6 +441,18 @@ tdv_status tdv_elastic_hessian_apply(tdv_elastic_ws *ws, const tdv_elastic_probl
 
 /* ---- the solve ---------------------------------------------------------- */
 
+/* The largest diagonal entry of J^T J over the n unknowns, the sum of the
+   squares of each column's entries (a column's repeated entries, which
+   the bridge sums, counted apart: within a factor 2, enough for a scale).
+   dx is scratch. */
+static double largest_diagonal(tdv_elastic_ws *ws, int32_t n) {
+  double big = 0.0;
+  memset(ws->dx, 0, (size_t)n * sizeof *ws->dx);
+  for (size_t k = 0; k < ws->njac; k++) ws->dx[ws->cols[k]] += ws->vals[k] * ws->vals[k];
+  for (int32_t j = 0; j < n; j++) big = fmax(big, ws->dx[j]);
+  return big > 0 ? big : 1.0;
+}
+
 /* The fixed faces' cell vertices: their circumcentres. */
 static tdv_status fixed_faces(const tdv_elastic_ws *ws, const tdv_mesh *m, const tdv_geom *geo,
                               double *r, tdv_err *err) {
@@ -457,7 +473,7 @@ static tdv_status fixed_faces(const tdv_elastic_ws *ws, const tdv_mesh *m, const
 
 tdv_status tdv_elastic_solve(tdv_elastic_ws *ws, const tdv_elastic_problem *p, const tdv_geom *geo,
                              double *r, tdv_elastic_report *rep, tdv_err *err) {
-  double F = 0.0, damping = LM_DAMPING_START, step = INFINITY;
+  double F = 0.0, damping = LM_DAMPING_START, step = INFINITY, stiff = 0.0;
   int it = 0;
   tdv_status st;
   if (!geo || !geo->lsq_solve || !geo->circumcenter || !r)
@@ -478,9 +494,9 @@ tdv_status tdv_elastic_solve(tdv_elastic_ws *ws, const tdv_elastic_problem *p, c
                       F / (double)ws->ncell, it);
     it++;
     for (size_t k = 0; k < ws->nres; k++) ws->minus_res[k] = -ws->res[k];
-    memset(ws->dx, 0, (size_t)n * sizeof *ws->dx);
+    stiff = largest_diagonal(ws, n);
     st = geo->lsq_solve((int32_t)ws->nres, n, ws->njac, ws->rows, ws->cols, ws->vals,
-                        ws->minus_res, damping, ws->dx, err);
+                        ws->minus_res, damping * stiff, ws->dx, err);
     if (st != TDV_OK) return st;
     step = 0.0;
     for (int32_t j = 0; j < n; j++) step = fmax(step, fabs(ws->dx[j]));

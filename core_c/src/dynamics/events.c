@@ -10,6 +10,7 @@
 #include "internal.h"
 #include "tdv/tdv_events.h"
 #include "tdv/tdv_ltc.h"
+#include "tdv/tdv_elastic.h"
 #include "tdv/tdv_voronoi.h"
 
 /* pi, which C11's math.h does not name. */
@@ -22,6 +23,7 @@ struct tdv_events {
   tdv_event *list;
   tdv_idx n, cap;
   const tdv_cycles *cycles; /* or NULL */
+  const double *cells;      /* elastic cell vertices [2nf], or NULL: Voronoi */
 };
 
 tdv_events *tdv_events_alloc(tdv_idx cap, const tdv_cycles *cycles, const tdv_geom *geo,
@@ -134,7 +136,8 @@ static tdv_status before_flip(tdv_events *ev, const tdv_mesh *m, const tdv_field
   point(m, k[1], b);
   point(m, k[2], c);
   point(m, k[3], d);
-  r->length = tdv_voronoi_interface_length(m, e);
+  r->length = ev->cells ? tdv_elastic_interface_length(m, ev->cells, e, ev->geo)
+                        : tdv_voronoi_interface_length(m, e);
   r->alpha = apex_angle(a, b, c, &r->alpha_largest);
   r->alpha_prime = apex_angle(b, a, d, &r->alpha_prime_largest);
   r->Ta_before = 0.5 * (tdv_fields_active(f, 2 * e) + tdv_fields_active(f, 2 * e + 1));
@@ -205,3 +208,5 @@ size_t tdv_events_format(const tdv_event *e, char *buf, size_t cap) {
                e->Tp_before, e->Ta_after, e->Tp_after);
   return k > 0 && (size_t)k < cap - n ? n + (size_t)k : 0;
 }
+
+void tdv_events_use_cells(tdv_events *ev, const double *cells) { ev->cells = cells; }

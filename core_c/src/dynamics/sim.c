@@ -271,6 +271,7 @@ static tdv_status alloc_workspaces(tdv_sim *s, tdv_err *err) {
   }
   if (s->scene.events) {
     if (!(s->events = tdv_events_alloc(m->ne, s->cycles, s->geo, err))) return TDV_ENOMEM;
+    if (s->elastic) tdv_events_use_cells(s->events, s->cc);
     s->t1.observe_ctx = s->events;
   }
   for (e = 0; e < m->ne; e++) s->last_flip[e] = INT64_MIN;
@@ -322,9 +323,9 @@ static tdv_status initial_cells(tdv_sim *s, tdv_err *err) {
   }
   if (s->elastic_opts.walls == TDV_WALLS_SLIP_Y &&
       tdv_elastic_cells_inside(m, s->cc, s->elastic_opts.wall_position) == 0)
-    return TDV_FAIL(err, TDV_EPARSE, "%s: [walls] position %g leaves no cell inside the walls",
+    return TDV_FAIL(err, TDV_EPARSE, "%s = %g leaves no cell inside the walls",
                     s->scene.walls_position_where[0] ? s->scene.walls_position_where
-                                                     : s->scene.path,
+                                                     : "[walls] position",
                     s->elastic_opts.wall_position);
   return TDV_OK;
 }

@@ -106,7 +106,7 @@ static const tdv_ini_key keys[] = {
     {"cells", "iso_angle", TDV_INI_DOUBLE, OFF(cells_iso_angle), -7, 7, NULL, 0,
      "angle of R in S0, radians (0: cells elongate along y)"},
     {"cells", "angle_penalty", TDV_INI_DOUBLE, OFF(cells_angle_penalty), 0, 1e9, NULL, 0,
-     "Lambda of the angle penalty Lambda (1 - e.t) per interior edge"},
+     "Lambda of the angle penalty Lambda (1 - e.t) per cell interface"},
     {"cells", "eps_shape", TDV_INI_DOUBLE, OFF(cells_eps_shape), 1e-12, 1, NULL, 0,
      "eps0: l l^T / sqrt(|l|^2 + eps0^2) in the shape tensor"},
     {"cells", "eps_angle", TDV_INI_DOUBLE, OFF(cells_eps_angle), 1e-12, 1, NULL, 0,
