@@ -33,13 +33,7 @@ csv read_csv(const std::string &path) {
   return c;
 }
 
-double number(const std::string &s) {
-  char *end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  REQUIRE(end != s.c_str());
-  REQUIRE(*end == '\0');
-  return v;
-}
+double number(const std::string &s) { return tdvt::cell_number(s); }
 
 }  // namespace
 

@@ -1,6 +1,8 @@
 // program.cpp -- see program.h.
 #include "program.h"
 
+#include <catch2/catch.hpp>
+
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -60,6 +62,14 @@ long count_lines(const std::string &path) {
   long n = 0;
   for (char c : text) n += c == '\n';
   return n;
+}
+
+double cell_number(const std::string &cell) {
+  char *end = nullptr;
+  const double v = std::strtod(cell.c_str(), &end);
+  REQUIRE(end != cell.c_str());
+  REQUIRE(*end == '\0');
+  return v;
 }
 
 csv_text read_csv_text(const std::string &path) {

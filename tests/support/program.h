@@ -47,6 +47,9 @@ struct csv_text {
 };
 csv_text read_csv_text(const std::string &path);
 
+/** The number a whole CSV cell spells (a test assertion fails otherwise). */
+double cell_number(const std::string &cell);
+
 } // namespace tdvt
 
 #endif /* TDVT_PROGRAM_H */
