@@ -65,11 +65,26 @@ typedef struct tdv_app_args {
 int tdv_app_parse_args(int argc, char **argv, int from_run_allowed, tdv_app_args *a);
 
 /** The default output folder for a scene path: "runs/<basename>" with a
- *  trailing ".ini" removed, into buf[cap]. */
-void tdv_app_default_out(const char *scene, char *buf, size_t cap);
+ *  trailing ".ini" removed, into buf[cap].  0, or -1 when it does not fit
+ *  buf or TDV_APP_OUT_CHARS (buf then holds a cut name: do not use it). */
+int tdv_app_default_out(const char *scene, char *buf, size_t cap);
 
 /** Create folder path (and its parents); TDV_EIO with the path on failure. */
 tdv_status tdv_app_mkdir(const char *path, tdv_err *err);
+
+/** Longest output folder name (--out, --resume DIR): every file name a
+ *  run writes in it then fits the path buffers.  Longer is refused, never
+ *  cut. */
+#define TDV_APP_OUT_CHARS 1000
+
+/** Create output folder dir (and its parents) and take an exclusive lock
+ *  on dir/.lock (flock), held until the process exits, so that two runs
+ *  never write into one folder.  Call it only after the whole input is
+ *  validated: nothing in dir changes before.  TDV_EPARSE (exit 2) when
+ *  another process holds the lock or dir is longer than
+ *  TDV_APP_OUT_CHARS; TDV_EIO naming the path and the system error when
+ *  the folder or the lock file cannot be made. */
+tdv_status tdv_app_claim_out(const char *dir, tdv_err *err);
 
 /* ---- folders of cases (tdv kite DIR, tdv case DIR) ---- */
 

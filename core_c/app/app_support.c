@@ -5,6 +5,7 @@
  * that stop a run or a sweep.
  */
 #define _POSIX_C_SOURCE 200809L
+#define _DEFAULT_SOURCE /* flock */
 
 #include <dirent.h>
 #include <errno.h>
@@ -12,7 +13,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include "app.h"
 
@@ -62,6 +66,12 @@ int tdv_app_parse_args(int argc, char **argv, int from_run_allowed, tdv_app_args
       }
       if (!strcmp(arg, "--out")) {
         a->out = argv[++i];
+        if (strlen(a->out) > TDV_APP_OUT_CHARS) {
+          char what[96];
+          snprintf(what, sizeof what, "--out: a folder name of %zu characters; at most %d",
+                   strlen(a->out), TDV_APP_OUT_CHARS);
+          return tdv_app_usage(cmd, what);
+        }
       } else if (!strcmp(arg, "--set")) {
         if (a->nsets == TDV_APP_MAX_SETS) return tdv_app_usage(cmd, "too many --set options");
         a->sets[a->nsets++] = argv[++i];
@@ -85,13 +95,15 @@ int tdv_app_parse_args(int argc, char **argv, int from_run_allowed, tdv_app_args
   return 0;
 }
 
-void tdv_app_default_out(const char *scene, char *buf, size_t cap) {
+int tdv_app_default_out(const char *scene, char *buf, size_t cap) {
   const char *base = strrchr(scene, '/');
   size_t len;
+  int n;
   base = base ? base + 1 : scene;
   len = strlen(base);
   if (len > 4 && !strcmp(base + len - 4, ".ini")) len -= 4;
-  snprintf(buf, cap, "runs/%.*s", (int)len, base);
+  n = snprintf(buf, cap, "runs/%.*s", (int)len, base);
+  return n > 0 && (size_t)n < cap && n <= TDV_APP_OUT_CHARS ? 0 : -1;
 }
 
 tdv_status tdv_app_mkdir(const char *path, tdv_err *err) {
@@ -112,6 +124,36 @@ tdv_status tdv_app_mkdir(const char *path, tdv_err *err) {
     tmp[i] = path[i];
   }
   return TDV_OK;
+}
+
+tdv_status tdv_app_claim_out(const char *dir, tdv_err *err) {
+  char path[TDV_APP_OUT_CHARS + 16];
+  tdv_status s;
+  int fd;
+  if (strlen(dir) > TDV_APP_OUT_CHARS) {
+    snprintf(err->msg, sizeof err->msg, "output folder name of %zu characters; at most %d",
+             strlen(dir), TDV_APP_OUT_CHARS);
+    return TDV_EPARSE;
+  }
+  if ((s = tdv_app_mkdir(dir, err)) != TDV_OK) return s;
+  snprintf(path, sizeof path, "%s/.lock", dir);
+  /* Close-on-exec: the processes a sweep starts take their own locks. */
+  fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    snprintf(err->msg, sizeof err->msg, "cannot create %.180s: %s", path, strerror(errno));
+    return TDV_EIO;
+  }
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    close(fd);
+    if (e == EWOULDBLOCK)
+      snprintf(err->msg, sizeof err->msg,
+               "output folder %.180s is in use by another run (its .lock is held)", dir);
+    else
+      snprintf(err->msg, sizeof err->msg, "cannot lock %.180s: %s", path, strerror(e));
+    return e == EWOULDBLOCK ? TDV_EPARSE : TDV_EIO;
+  }
+  return TDV_OK; /* fd stays open: the lock is held until the process exits */
 }
 
 int tdv_app_is_dir(const char *path) {
@@ -164,6 +206,6 @@ int tdv_app_list_dirs(const char *dir, char ***names) {
     *names = NULL;
     return -1;
   }
-  qsort(*names, (size_t)n, sizeof **names, name_cmp);
+  if (n > 0) qsort(*names, (size_t)n, sizeof **names, name_cmp); /* NULL for n = 0 */
   return n;
 }

@@ -17,12 +17,17 @@
  * the run's peak and at its end.
  * Bad input (scene or run series) exits 2 naming file:line.
  */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "app.h"
+#include "tdv/tdv_file.h"
+#include "tdv/tdv_ini.h"
 #include "tdv/tdv_meanfield.h"
 #include "tdv/tdv_plot.h"
 #include "tdv/tdv_version.h"
@@ -44,6 +49,7 @@ typedef struct run_series {
   int col[RUN_COLS];   /* column index in the run's file, -1 absent */
   double *v[RUN_COLS]; /* [n] values per measured column */
   tdv_idx n, cap;
+  int ncols;           /* fields of the header */
   int header_line, first_line, last_line; /* lines of the header and data rows (messages) */
   int q0_from_run;     /* q0 taken from the last row's q_reset */
 } run_series;
@@ -53,26 +59,22 @@ static void run_series_free(run_series *r) {
   for (j = 0; j < RUN_COLS; j++) free(r->v[j]);
 }
 
-static void trim(char *s) {
-  size_t n = strlen(s);
-  while (n > 0 && (s[n - 1] == '\n' || s[n - 1] == '\r' || s[n - 1] == ' ')) s[--n] = '\0';
-}
-
 /* The header: comma-separated names; find the measured columns. */
 static tdv_status parse_header(run_series *r, char *line, int lineno, tdv_err *err) {
   char *tok = line;
   int j, k = 0;
   for (j = 0; j < RUN_COLS; j++) r->col[j] = -1;
   while (tok) {
-    char *next = strchr(tok, ',');
+    char *next = strchr(tok, ','), *end;
     if (next) *next++ = '\0';
     while (*tok == ' ') tok++;
-    trim(tok);
+    for (end = tok + strlen(tok); end > tok && end[-1] == ' '; end--) end[-1] = '\0';
     for (j = 0; j < RUN_COLS; j++)
       if (r->col[j] < 0 && !strcmp(tok, run_names[j])) r->col[j] = k;
     tok = next;
     k++;
   }
+  r->ncols = k;
   for (j = 0; j < RUN_ASPECT; j++)
     if (r->col[j] < 0) {
       snprintf(err->msg, sizeof err->msg, "%.200s:%d: no column '%s' in the header", r->path,
@@ -100,36 +102,37 @@ static tdv_status push_value(run_series *r, int j, double x, tdv_err *err) {
   return TDV_OK;
 }
 
-/* One data row: the measured columns must be finite numbers, t increasing. */
+/* One data row: as many fields as the header, the measured columns finite
+   numbers by the rule of every tdv text file (tdv_ini_decimal), t
+   increasing. */
 static tdv_status parse_row(run_series *r, char *line, int lineno, tdv_err *err) {
   char *tok = line;
-  int j, k = 0, seen[RUN_COLS] = {0};
+  int j, k = 0;
   tdv_status s = TDV_OK;
-  while (tok && s == TDV_OK) {
-    char *next = strchr(tok, ','), *end;
+  for (const char *p = line; *p; p++) k += *p == ',';
+  if (k + 1 != r->ncols) {
+    snprintf(err->msg, sizeof err->msg, "%.200s:%d: row of %d fields, the header has %d",
+             r->path, lineno, k + 1, r->ncols);
+    return TDV_EPARSE;
+  }
+  for (k = 0; tok && s == TDV_OK; k++) {
+    char *next = strchr(tok, ',');
+    size_t n;
     if (next) *next++ = '\0';
-    for (j = 0; j < RUN_COLS; j++) {
-      double x;
+    while (*tok == ' ') tok++;
+    for (n = strlen(tok); n > 0 && tok[n - 1] == ' '; n--) tok[n - 1] = '\0';
+    for (j = 0; j < RUN_COLS && s == TDV_OK; j++) {
+      double x = 0.0;
       if (r->col[j] != k) continue;
-      x = strtod(tok, &end);
-      while (*end == ' ' || *end == '\r' || *end == '\n') end++;
-      if (end == tok || *end != '\0' || !isfinite(x)) {
-        snprintf(err->msg, sizeof err->msg, "%.200s:%d: column '%s' is not a finite number",
-                 r->path, lineno, run_names[j]);
+      if (tdv_ini_decimal(tok, n, &x) != TDV_OK || !isfinite(x)) {
+        snprintf(err->msg, sizeof err->msg, "%.120s:%d: column '%s': '%.40s' is not a finite decimal number",
+                 r->path, lineno, run_names[j], tok);
         return TDV_EPARSE;
       }
       s = push_value(r, j, x, err);
-      seen[j] = 1;
     }
     tok = next;
-    k++;
   }
-  for (j = 0; s == TDV_OK && j < RUN_COLS; j++)
-    if (r->col[j] >= 0 && !seen[j]) {
-      snprintf(err->msg, sizeof err->msg, "%.200s:%d: row too short for column '%s'", r->path,
-               lineno, run_names[j]);
-      return TDV_EPARSE;
-    }
   if (s == TDV_OK && r->n > 0 && !(r->v[RUN_T][r->n] > r->v[RUN_T][r->n - 1])) {
     snprintf(err->msg, sizeof err->msg, "%.200s:%d: t = %g does not increase", r->path, lineno,
              r->v[RUN_T][r->n]);
@@ -139,29 +142,51 @@ static tdv_status parse_row(run_series *r, char *line, int lineno, tdv_err *err)
   return s;
 }
 
+/* One line of text (its end, '\n' or "\r\n", removed) checked for what a
+   series.csv of tdv run never holds: a NUL byte, more than LINE_CAP
+   bytes, and a last line without its '\n' (a file cut in the middle of a
+   row: "1.00852" read as 1.00852 although it went on). */
+static tdv_status check_line(const run_series *r, char *line, ssize_t len, int lineno,
+                             tdv_err *err) {
+  const char *why = NULL;
+  if (memchr(line, '\0', (size_t)len))
+    why = "holds a NUL byte (not a text file)";
+  else if (len > LINE_CAP)
+    why = "is longer than 65536 bytes";
+  else if (line[len - 1] != '\n')
+    why = "has no line end: the file is cut in the middle of a row";
+  if (why) {
+    snprintf(err->msg, sizeof err->msg, "%.180s:%d: line %s", r->path, lineno, why);
+    return TDV_EPARSE;
+  }
+  line[--len] = '\0';
+  if (len > 0 && line[len - 1] == '\r') line[len - 1] = '\0';
+  return TDV_OK;
+}
+
 /* RUNDIR/series.csv: lines starting with '#' and blank lines are skipped. */
 static tdv_status read_run(const char *rundir, run_series *r, tdv_err *err) {
-  char *line = malloc(LINE_CAP);
+  char *line = NULL;
+  size_t cap = 0;
+  ssize_t len;
   FILE *f;
   int lineno = 0, have_header = 0;
   tdv_status s = TDV_OK;
   snprintf(r->path, sizeof r->path, "%s/series.csv", rundir);
-  if (!line) return TDV_ENOMEM;
+  if (tdv_app_is_dir(r->path)) {
+    snprintf(err->msg, sizeof err->msg, "%.200s: a folder, not a series.csv file", r->path);
+    return TDV_EPARSE;
+  }
   f = fopen(r->path, "r");
   if (!f) {
-    free(line);
-    snprintf(err->msg, sizeof err->msg, "%.200s: cannot open", r->path);
+    snprintf(err->msg, sizeof err->msg, "%.200s: cannot open: %s", r->path, strerror(errno));
     return TDV_EIO;
   }
-  while (s == TDV_OK && fgets(line, LINE_CAP, f)) {
+  while (s == TDV_OK && (len = getline(&line, &cap, f)) > 0) {
     lineno++;
-    if (!strchr(line, '\n') && !feof(f)) {
-      snprintf(err->msg, sizeof err->msg, "%.200s:%d: line longer than %d bytes", r->path, lineno,
-               LINE_CAP);
-      s = TDV_EPARSE;
-    } else if (line[0] == '#' || line[strspn(line, " \r\n")] == '\0') {
-      continue;
-    } else if (!have_header) {
+    s = check_line(r, line, len, lineno, err);
+    if (s != TDV_OK || line[0] == '#' || line[strspn(line, " ")] == '\0') continue;
+    if (!have_header) {
       s = parse_header(r, line, lineno, err);
       r->header_line = lineno;
       have_header = 1;
@@ -171,11 +196,15 @@ static tdv_status read_run(const char *rundir, run_series *r, tdv_err *err) {
       s = parse_row(r, line, lineno, err);
     }
   }
+  if (s == TDV_OK && ferror(f)) {
+    snprintf(err->msg, sizeof err->msg, "%.200s: read error: %s", r->path, strerror(errno));
+    s = TDV_EIO;
+  }
   fclose(f);
   free(line);
   if (s == TDV_OK && r->n < 2) {
     snprintf(err->msg, sizeof err->msg, "%.200s: %s", r->path,
-             have_header ? "fewer than 2 data rows" : "no header line");
+             have_header ? "fewer than 2 data rows" : "empty: no header line");
     s = TDV_EPARSE;
   }
   return s;
@@ -184,6 +213,7 @@ static tdv_status read_run(const char *rundir, run_series *r, tdv_err *err) {
 /* q0 from the run unless the scene gives it: the mean minimum q of the T1
    cycles the run completed, which its last row holds (docs/meanfield.md §7). */
 static tdv_status adopt_q0(tdv_meanfield_scene *sc, run_series *r, tdv_err *err) {
+  tdv_status s;
   if (tdv_meanfield_scene_given(sc, "meanfield", "q0")) return TDV_OK;
   if (r->col[RUN_QRESET] < 0 || r->col[RUN_CYCLES] < 0) {
     snprintf(err->msg, sizeof err->msg,
@@ -198,50 +228,57 @@ static tdv_status adopt_q0(tdv_meanfield_scene *sc, run_series *r, tdv_err *err)
              r->path, r->last_line);
     return TDV_EPARSE;
   }
-  sc->q0 = r->v[RUN_QRESET][r->n - 1];
-  r->q0_from_run = 1;
-  return TDV_OK;
+  s = tdv_meanfield_scene_adopt(sc, "meanfield", "q0", r->v[RUN_QRESET][r->n - 1], r->path,
+                                r->last_line, err);
+  r->q0_from_run = s == TDV_OK;
+  return s;
 }
 
-/* Start the scene from the run's first row and take its time grid. */
+/* Start the scene from the run's first row and take its time grid, every
+   value range-checked where it enters (the combinations are checked once
+   afterwards, naming the row each value came from). */
 static tdv_status adopt_run(tdv_meanfield_scene *sc, run_series *r, tdv_err *err) {
-  tdv_err cerr = {0};
+  const double span = r->v[RUN_T][r->n - 1] - r->v[RUN_T][0];
   tdv_status s = adopt_q0(sc, r, err);
-  if (s != TDV_OK) return s;
-  sc->q_init = r->v[RUN_Q][0];
-  sc->N_init = r->v[RUN_N][0];
-  if (r->col[RUN_THETA] >= 0) sc->N_angle = r->v[RUN_THETA][0];
-  sc->duration = r->v[RUN_T][r->n - 1] - r->v[RUN_T][0];
-  sc->output_dt = sc->duration / (double)(r->n - 1);
-  s = tdv_meanfield_scene_check(sc, &cerr);
-  if (s != TDV_OK)
-    snprintf(err->msg, sizeof err->msg, "%.80s:%d: first row q = %g, N = %g (q0 = %g): %.100s",
-             r->path, r->first_line, sc->q_init, sc->N_init, sc->q0, cerr.msg);
+  if (s == TDV_OK)
+    s = tdv_meanfield_scene_adopt(sc, "meanfield", "q_init", r->v[RUN_Q][0], r->path,
+                                  r->first_line, err);
+  if (s == TDV_OK)
+    s = tdv_meanfield_scene_adopt(sc, "meanfield", "N_init", r->v[RUN_N][0], r->path,
+                                  r->first_line, err);
+  if (s == TDV_OK && r->col[RUN_THETA] >= 0)
+    s = tdv_meanfield_scene_adopt(sc, "meanfield", "N_angle", r->v[RUN_THETA][0], r->path,
+                                  r->first_line, err);
+  if (s == TDV_OK)
+    s = tdv_meanfield_scene_adopt(sc, "run", "duration", span, r->path, r->last_line, err);
+  if (s == TDV_OK)
+    s = tdv_meanfield_scene_adopt(sc, "run", "output_dt", span / (double)(r->n - 1), r->path,
+                                  r->last_line, err);
   return s;
 }
 
 /* ---- outputs ---- */
 
-static FILE *open_out(const char *dir, const char *name, char *path, tdv_err *err) {
-  FILE *f;
-  snprintf(path, PATH_CAP, "%s/%s", dir, name);
-  f = fopen(path, "w");
-  if (!f) snprintf(err->msg, sizeof err->msg, "cannot write %.200s", path);
-  return f;
+/* Every output is written under a temporary name and renamed when whole
+   (tdv_file.h): a failure leaves no half-written file. */
+static FILE *open_out(const char *dir, const char *name, tdv_file_atomic *af, tdv_err *err) {
+  char path[PATH_CAP];
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  return tdv_file_atomic_open(af, path, err) == TDV_OK ? af->fp : NULL;
 }
 
-static tdv_status close_out(FILE *f, const char *path, tdv_status s, tdv_err *err) {
-  if ((ferror(f) | fclose(f)) != 0 && s == TDV_OK) {
-    snprintf(err->msg, sizeof err->msg, "cannot write %.200s", path);
-    return TDV_EIO;
+static tdv_status close_out(tdv_file_atomic *af, tdv_status s, tdv_err *err) {
+  if (s != TDV_OK) {
+    tdv_file_atomic_discard(af);
+    return s;
   }
-  return s;
+  return tdv_file_atomic_commit(af, err);
 }
 
 static tdv_status write_scene(const char *dir, const tdv_meanfield_scene *sc, const char *from_run,
                               const run_series *run, tdv_err *err) {
-  char path[PATH_CAP];
-  FILE *f = open_out(dir, "scene.ini", path, err);
+  tdv_file_atomic af;
+  FILE *f = open_out(dir, "scene.ini", &af, err);
   tdv_status s;
   if (!f) return TDV_EIO;
   fprintf(f,
@@ -257,14 +294,14 @@ static tdv_status write_scene(const char *dir, const tdv_meanfield_scene *sc, co
     fprintf(f, "; q0 from its last row: the mean minimum q of %.0f T1 cycles (q_reset)\n",
             run->v[RUN_CYCLES][run->n - 1]);
   s = tdv_meanfield_scene_write(f, sc, err);
-  return close_out(f, path, s, err);
+  return close_out(&af, s, err);
 }
 
 static tdv_status write_series(const char *dir, const tdv_meanfield_scene *sc,
                                const tdv_meanfield_row *rows, tdv_idx n, const run_series *run,
                                tdv_err *err) {
-  char path[PATH_CAP];
-  FILE *f = open_out(dir, "series.csv", path, err);
+  tdv_file_atomic af;
+  FILE *f = open_out(dir, "series.csv", &af, err);
   tdv_idx k;
   int j;
   if (!f) return TDV_EIO;
@@ -282,7 +319,7 @@ static tdv_status write_series(const char *dir, const tdv_meanfield_scene *sc,
       if (run->col[j] >= 0 && run_out_names[j]) fprintf(f, ",%.17g", run->v[j][k]);
     fputc('\n', f);
   }
-  return close_out(f, path, TDV_OK, err);
+  return close_out(&af, TDV_OK, err);
 }
 
 /* Reference numbers of the scene's closure, for series.meta. */
@@ -319,8 +356,8 @@ static tdv_status write_reference(FILE *f, const tdv_meanfield_scene *sc, tdv_er
 
 static tdv_status write_meta(const char *dir, const tdv_meanfield_scene *sc, tdv_idx n,
                              const run_series *run, tdv_err *err) {
-  char path[PATH_CAP];
-  FILE *f = open_out(dir, "series.meta", path, err);
+  tdv_file_atomic af;
+  FILE *f = open_out(dir, "series.meta", &af, err);
   tdv_status s;
   if (!f) return TDV_EIO;
   fprintf(f, "; what %s/series.csv holds: one row per output time\n[series]\n", dir);
@@ -354,12 +391,12 @@ static tdv_status write_meta(const char *dir, const tdv_meanfield_scene *sc, tdv
   if (sc->has_isogonal && !sc->has_ensemble)
     fputs("; [isogonal] does not enter the ODE: its steady state is in isogonal.csv\n", f);
   s = write_reference(f, sc, err);
-  return close_out(f, path, s, err);
+  return close_out(&af, s, err);
 }
 
 static tdv_status write_isogonal(const char *dir, const tdv_meanfield_scene *sc, tdv_err *err) {
-  char path[PATH_CAP];
-  FILE *f = open_out(dir, "isogonal.csv", path, err);
+  tdv_file_atomic af;
+  FILE *f = open_out(dir, "isogonal.csv", &af, err);
   tdv_status s = TDV_OK;
   int k;
   if (!f) return TDV_EIO;
@@ -372,7 +409,7 @@ static tdv_status write_isogonal(const char *dir, const tdv_meanfield_scene *sc,
       fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", iso.U, iso.N, iso.theta, iso.gamma,
               iso.N_t1, iso.strain_rate, iso.strain_angle);
   }
-  return close_out(f, path, s, err);
+  return close_out(&af, s, err);
 }
 
 /* ---- the comparison on stdout ---- */
@@ -405,15 +442,18 @@ static void print_comparison(FILE *out, const tdv_meanfield_scene *sc,
 
 /* ---- the command ---- */
 
+/* The scene, its overrides and the run's values, then one combination
+   check (as tdv run does), so the result does not depend on their order. */
 static tdv_status load_scene(const tdv_app_args *a, tdv_meanfield_scene *sc, run_series *run,
                              tdv_err *err) {
-  tdv_status s = tdv_meanfield_scene_load(a->scene, sc, err);
+  tdv_status s = tdv_meanfield_scene_read(a->scene, sc, err);
   int i;
   for (i = 0; s == TDV_OK && i < a->nsets; i++) s = tdv_meanfield_scene_set(sc, a->sets[i], err);
   if (s == TDV_OK && a->from_run) {
     s = read_run(a->from_run, run, err);
     if (s == TDV_OK) s = adopt_run(sc, run, err);
   }
+  if (s == TDV_OK) s = tdv_meanfield_scene_check(sc, err);
   return s;
 }
 
@@ -434,7 +474,7 @@ static tdv_status solve_and_write(const tdv_meanfield_scene *sc, const char *dir
       tdv_meanfield_times(sc, t, n);
     s = tdv_meanfield_run(sc, t, n, rows, err);
   }
-  if (s == TDV_OK) s = tdv_app_mkdir(dir, err);
+  if (s == TDV_OK) s = tdv_app_claim_out(dir, err); /* after every check */
   if (s == TDV_OK) s = write_scene(dir, sc, a->from_run, run, err);
   if (s == TDV_OK) s = write_series(dir, sc, rows, n, run, err);
   if (s == TDV_OK) s = write_meta(dir, sc, n, run, err);
@@ -469,15 +509,19 @@ int tdv_cmd_meanfield(int argc, char **argv) {
     run_series_free(&run);
     return tdv_app_exit_code(s, 1);
   }
-  if (a.out)
+  if (a.out) {
     snprintf(dir, sizeof dir, "%s", a.out);
-  else
-    tdv_app_default_out(a.scene, dir, sizeof dir);
+  } else if (tdv_app_default_out(a.scene, dir, sizeof dir) != 0) {
+    fprintf(stderr, "tdv meanfield: %s: the default output folder runs/NAME is too long; give "
+                    "--out\n", a.scene);
+    run_series_free(&run);
+    return TDV_EXIT_USAGE;
+  }
   s = solve_and_write(&sc, dir, &a, a.from_run ? &run : NULL, &err);
   run_series_free(&run);
   if (s != TDV_OK) {
     tdv_app_report("meanfield", s, &err);
-    return TDV_EXIT_FAILED;
+    return s == TDV_EPARSE ? TDV_EXIT_USAGE : TDV_EXIT_FAILED; /* EPARSE: the folder is in use */
   }
   fprintf(stderr, "tdv meanfield: wrote %s/{scene.ini,series.csv,series.meta,series.png%s}\n", dir,
           sc.has_isogonal ? ",isogonal.csv" : "");

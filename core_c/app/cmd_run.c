@@ -240,12 +240,9 @@ static tdv_status write_stop(tdv_sim *sim, run_files *rf, const tdv_sim_row *row
   return s;
 }
 
-/* How a run ended, for the report: whether it failed reading its input
-   (the initial mesh file or the checkpoint), whether it was stopped by a
-   signal, the step that failed, and whether final.mesh holds the last good
+/* How a run ended, for the report: whether it was stopped by a signal, the step that failed, and whether final.mesh holds the last good
    state (and, when not, why). */
 typedef struct run_outcome {
-  int reading_input;
   int have_state;   /* the initial (or resumed) state was built */
   int stopped;      /* SIGINT or SIGTERM: the state is in the checkpoint */
   long failed_step; /* 0: no step failed */
@@ -290,42 +287,65 @@ static tdv_sim *start(const tdv_scene *sc, const tdv_geom *geo, run_files *rf, i
   return tdv_sim_resume(sc, geo, path, extra, 1, err);
 }
 
-/* The run proper, fresh (resume = 0) or from DIR/checkpoint; returns the
-   status of the first failure. */
-static tdv_status run(const tdv_scene *sc, run_files *rf, int resume, long stop_after,
-                      run_outcome *out, tdv_err *err) {
-  tdv_geom geo;
-  tdv_sim *sim;
+/* The input of a run, checked whole before anything in DIR changes: the
+   state to start from (the initial condition built, a mesh file or the
+   checkpoint read) and, for a fresh run, its first row measured (a patch
+   too small to measure is the scene's fault, not the run's).  NULL with
+   err filled, the message naming the scene's keys. */
+static tdv_sim *prepare(const tdv_scene *sc, const tdv_geom *geo, run_files *rf, int resume,
+                        run_mark *mark, tdv_err *err) {
+  tdv_sim *sim = start(sc, geo, rf, resume, mark, err);
+  tdv_status s = sim ? TDV_OK : err->code != TDV_OK ? err->code : TDV_EINTERNAL;
+  /* A mesh file's errors name its path:line already, and a scene error
+     found only with the mesh built (TDV_EPARSE: walls with no cell between
+     them) its keys; the other failures are those of the [initial] keys. */
+  const int wrap = !resume && s != TDV_EPARSE && (sim || sc->initial_kind != TDV_INITIAL_FILE);
+  if (s == TDV_OK && !resume) s = tdv_sim_measure(sim, &mark->row, err);
+  if (s != TDV_OK && wrap) {
+    char why[sizeof err->msg], what[160];
+    snprintf(why, sizeof why, "%s", err->msg);
+    if (sc->initial_kind == TDV_INITIAL_FILE)
+      snprintf(what, sizeof what, "file = %.100s", sc->file);
+    else
+      snprintf(what, sizeof what, "kind = %s, nx = %d, ny = %d",
+               sc->initial_kind == TDV_INITIAL_HARD_DISKS ? "hard_disks" : "lattice", sc->nx,
+               sc->ny);
+    snprintf(err->msg, sizeof err->msg, "scene %.40s: [initial] %.120s: no patch to run: %.50s",
+             sc->path, what, why);
+  }
+  if (s != TDV_OK) {
+    tdv_sim_free(sim);
+    err->code = s;
+    return NULL;
+  }
+  return sim;
+}
+
+/* The run proper, fresh (resume = 0) or from DIR/checkpoint, from the
+   state prepare() made; frees sim; returns the status of the first
+   failure. */
+static tdv_status run(const tdv_scene *sc, run_files *rf, tdv_sim *sim, int resume,
+                      const run_mark *mark, long stop_after, run_outcome *out, tdv_err *err) {
   tdv_sim_row row;
-  run_mark mark;
   tdv_status s = TDV_OK, w;
   tdv_err werr = {0};
   char path[PATH_CAP], title[128];
   long k, steps = tdv_scene_steps(sc);
   int tty = isatty(STDERR_FILENO), measured = 0;
 
-  tdv_geom_cgal(&geo, (tdv_predicates)sc->predicates, (tdv_constructions)sc->constructions);
-  sim = start(sc, &geo, rf, resume, &mark, err);
-  if (!sim) {
-    /* a scene error found only with the mesh built (walls with no cell
-       between them) is bad input too */
-    out->reading_input =
-        resume || sc->initial_kind == TDV_INITIAL_FILE || err->code == TDV_EPARSE;
-    return err->code != TDV_OK ? err->code : TDV_EINTERNAL;
-  }
   out->have_state = 1;
-  row = mark.row;
+  row = mark->row;
   out->good_steps = (long)tdv_sim_step_count(sim);
-  measured = resume;
+  measured = 1; /* the checkpoint's row, or the first row prepare() measured */
   rf->series = open_csv(rf, "series.csv", tdv_sim_row_header(sim), rf->series_buf,
-                        mark.series_bytes, err);
+                        mark->series_bytes, err);
   if (rf->series && sc->events)
     rf->events = open_csv(rf, "events.csv", tdv_events_header(), rf->events_buf,
-                          mark.events_bytes, err);
+                          mark->events_bytes, err);
   if (!rf->series || (sc->events && !rf->events)) s = TDV_EIO;
   if (s == TDV_OK && !resume) {
-    s = measure_row(sim, rf, &row, err);
-    measured = s == TDV_OK;
+    s = tdv_sim_row_write(rf->series, &row, err);
+    if (s == TDV_OK) s = flushed(rf->series, "series.csv", err);
     if (s == TDV_OK && sc->events) s = flushed(rf->events, "events.csv", err);
     if (s == TDV_OK && sc->pictures) {
       snprintf(title, sizeof title, "t = 0 tau, mean q = %.3f, N = %.3f", row.q, row.N);
@@ -436,6 +456,9 @@ int tdv_cmd_run(int argc, char **argv) {
   tdv_err err = {0};
   static run_files rf; /* the row buffers are large */
   run_outcome out;
+  run_mark mark;
+  tdv_geom geo;
+  tdv_sim *sim;
   const char *resume;
   char **rest = calloc((size_t)argc + 1, sizeof *rest), scene_path[PATH_CAP];
   long stop_after;
@@ -449,14 +472,21 @@ int tdv_cmd_run(int argc, char **argv) {
   if (rc) return rc;
   memset(&rf, 0, sizeof rf);
   memset(&out, 0, sizeof out);
+  if (resume ? strlen(resume) > TDV_APP_OUT_CHARS : 0) {
+    fprintf(stderr, "tdv run: --resume: a folder name of %zu characters; at most %d\n",
+            strlen(resume), TDV_APP_OUT_CHARS);
+    return TDV_EXIT_USAGE;
+  }
   if (resume) {
     snprintf(rf.dir, sizeof rf.dir, "%s", resume);
     snprintf(scene_path, sizeof scene_path, "%s/scene.ini", resume);
     a.scene = scene_path;
   } else if (a.out) {
     snprintf(rf.dir, sizeof rf.dir, "%s", a.out);
-  } else {
-    tdv_app_default_out(a.scene, rf.dir, sizeof rf.dir);
+  } else if (tdv_app_default_out(a.scene, rf.dir, sizeof rf.dir) != 0) {
+    fprintf(stderr, "tdv run: %s: the default output folder runs/NAME is too long; give --out\n",
+            a.scene);
+    return TDV_EXIT_USAGE;
   }
   s = tdv_scene_load(a.scene, &sc, &err);
   for (i = 0; s == TDV_OK && i < a.nsets; i++) s = tdv_scene_set(&sc, a.sets[i], &err);
@@ -474,21 +504,28 @@ int tdv_cmd_run(int argc, char **argv) {
       return TDV_EXIT_USAGE;
     }
   }
-  s = resume ? TDV_OK : tdv_app_mkdir(rf.dir, &err);
+  /* The whole input is checked before DIR is touched: a bad initial
+     condition leaves an old run's files as they were. */
+  tdv_geom_cgal(&geo, (tdv_predicates)sc.predicates, (tdv_constructions)sc.constructions);
+  sim = prepare(&sc, &geo, &rf, resume != NULL, &mark, &err);
+  if (!sim) {
+    tdv_app_report("run", err.code, &err);
+    return tdv_app_exit_code(err.code, 1);
+  }
+  s = tdv_app_claim_out(rf.dir, &err);
   if (s == TDV_OK && !resume) s = write_scene(&rf, &sc, &err);
   if (s != TDV_OK) {
+    tdv_sim_free(sim);
     tdv_app_report("run", s, &err);
-    return TDV_EXIT_FAILED;
+    return s == TDV_EPARSE ? TDV_EXIT_USAGE : TDV_EXIT_FAILED;
   }
   tdv_app_catch_stop();
   write_status(&rf, "running");
-  s = run(&sc, &rf, resume != NULL, stop_after, &out, &err);
+  s = run(&sc, &rf, sim, resume != NULL, &mark, stop_after, &out, &err);
   if (s != TDV_OK) {
-    /* An unreadable initial mesh file or checkpoint is bad input; every
-       failure once the run has its state is a failed run. */
-    rc = out.reading_input ? tdv_app_exit_code(s, 1) : TDV_EXIT_FAILED;
+    rc = TDV_EXIT_FAILED; /* the input was good: every failure now is the run's */
     tdv_app_report("run", s, &err);
-    if (!out.reading_input && out.have_state) report_state(&rf, &out);
+    if (out.have_state) report_state(&rf, &out);
     write_status(&rf, "%d %s", rc, err.msg[0] ? err.msg : tdv_strerror(s));
     return rc;
   }

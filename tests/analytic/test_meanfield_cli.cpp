@@ -149,7 +149,8 @@ TEST_CASE("meanfield cli: --from-run predicts beside the measured series", "[ana
   }
   r = meanfield(kCases + "default.ini --from-run " + run + " --out " + dir);
   CHECK(r.status == 2);
-  CHECK(r.err.find(run + "/series.csv:3: first row q = 0.7") != std::string::npos);
+  CHECK(r.err.find(run + "/series.csv:3: [meanfield] q_init = 0.7 outside (0, mean q_T1)") !=
+        std::string::npos);
   // a missing column and a broken number
   {
     std::ofstream f(run + "/series.csv");

@@ -123,13 +123,58 @@ TEST_CASE("meanfield: --set overrides are checked like file keys", "[unit]") {
   CHECK(s.q_init == 0.55);
   REQUIRE(tdv_meanfield_scene_set(&s, "source.strength=0.2", &err) == TDV_OK);
   CHECK(s.has_source == 1);
-  // an illegal value given by --set: the message names --set
-  CHECK(tdv_meanfield_scene_set(&s, "meanfield.N_init=1", &err) == TDV_EPARSE);
+  // out of the key's own range: refused by the set itself
+  CHECK(tdv_meanfield_scene_set(&s, "meanfield.N_init=2", &err) == TDV_EPARSE);
+  CHECK(has(err, "--set meanfield.N_init: '2' is outside [0, 1]"));
+  // in range but illegal in combination: the one check after the last
+  // override refuses it, and the message names --set as where it came from
+  REQUIRE(tdv_meanfield_scene_set(&s, "meanfield.N_init=1", &err) == TDV_OK);
+  CHECK(tdv_meanfield_scene_check(&s, &err) == TDV_EPARSE);
   CHECK(has(err, "--set: [meanfield] N_init"));
-  s.N_init = 0.5;
-  // legal alone, but it leaves output_dt = 2 (set before) above the duration
-  REQUIRE(tdv_meanfield_scene_set(&s, "run.output_dt=2", &err) == TDV_OK);
-  CHECK(tdv_meanfield_scene_set(&s, "run.duration=1", &err) == TDV_EPARSE);
-  CHECK(has(err, "--set: [run] output_dt = 2 exceeds duration = 1"));
+  REQUIRE(tdv_meanfield_scene_set(&s, " meanfield . N_init = 0.5", &err) == TDV_OK);
+  CHECK(tdv_meanfield_scene_check(&s, &err) == TDV_OK);
   CHECK(tdv_meanfield_scene_set(&s, "meanfield.nope=1", &err) == TDV_EPARSE);
+}
+
+TEST_CASE("meanfield: the --set overrides are checked once after the last, in any order (issue 13)",
+          "[unit]") {
+  // duration 1 with output_dt 2 is illegal, output_dt 0.5 legal: the
+  // overrides output_dt=2, duration=1, output_dt=0.5 end legal whatever
+  // their order, since only the end is checked.
+  const char *sets[3] = {"run.output_dt=2", "run.duration=1", "run.output_dt=0.5"};
+  const int orders[3][3] = {{0, 1, 2}, {1, 0, 2}, {1, 2, 0}};
+  for (const auto &o : orders) {
+    tdv_meanfield_scene s;
+    tdv_err err = {};
+    REQUIRE(load_text("order.ini", "[run]\nseed = 1\n", &s, &err) == TDV_OK);
+    for (int k : o) REQUIRE(tdv_meanfield_scene_set(&s, sets[k], &err) == TDV_OK);
+    INFO(sets[o[0]] << " " << sets[o[1]] << " " << sets[o[2]]);
+    if (o[2] == 0) {
+      // output_dt=2 came last: illegal, and the message says it was a --set
+      CHECK(tdv_meanfield_scene_check(&s, &err) == TDV_EPARSE);
+      CHECK(has(err, "--set: [run] output_dt = 2 exceeds duration = 1"));
+    } else {
+      CHECK(tdv_meanfield_scene_check(&s, &err) == TDV_OK);
+      CHECK(s.output_dt == 0.5);
+      CHECK(s.duration == 1);
+    }
+  }
+}
+
+TEST_CASE("meanfield: more rows than the limit exit 2 naming duration and output_dt (issue 13)",
+          "[unit]") {
+  // duration 1e6 / output_dt 1e-9 = 1e15 rows overflowed a 32-bit count;
+  // the limit is TDV_MF_MAX_ROWS = 1e7 rows: 1e5 / 0.005 = 2e7 intervals
+  // is refused, 1e5 / 0.02 = 5e6 accepted.
+  tdv_meanfield_scene s;
+  tdv_err err = {};
+  CHECK(load_text("rows.ini", "[run]\nseed = 1\nduration = 1e6\noutput_dt = 1e-9\n", &s, &err) ==
+        TDV_EPARSE);
+  CHECK(has(err, "rows.ini:4: [run] duration = 1e+06 / output_dt = 1e-09 gives 1e+15 rows of "
+                 "series.csv; at most 10000000"));
+  CHECK(load_text("rows.ini", "[run]\nseed = 1\nduration = 1e5\noutput_dt = 0.005\n", &s, &err) ==
+        TDV_EPARSE);
+  CHECK(load_text("rows.ini", "[run]\nseed = 1\nduration = 1e5\noutput_dt = 0.02\n", &s, &err) ==
+        TDV_OK);
+  CHECK(tdv_meanfield_time_count(&s) == 5000001);
 }

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <array>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -363,13 +364,13 @@ TEST_CASE("the last good state written after a failed step is the state before t
   CHECK(written.ring == before.ring);
 }
 
-TEST_CASE("a run that fails after reading its mesh file exits 1 and says the state was not written",
+TEST_CASE("a mesh file too small to measure is bad input refused before the output folder is touched",
           "[regress][run]") {
   // A kite (four vertices, no interior one) is a valid mesh file, but a
   // patch without two cells cannot be measured: the first row fails
-  // (TDV_EDEGEN), once the input was read, so the run failed (exit 1, not
-  // 2), and final.mesh, which needs the same measurement, is not written:
-  // the message says so instead of claiming it was.
+  // (TDV_EDEGEN).  That is checked with the rest of the input, before
+  // anything in --out changes (issue 13): exit 2 naming the file, and an
+  // old run's files in the folder stay as they were.
   const double a[2] = {0, 0}, b[2] = {1, 0}, c[2] = {0.5, 0.8}, d[2] = {0.5, -0.7};
   tdvt::mesh_ptr m = tdvt::build(tdvt::kite(a, b, c, d));
   REQUIRE(m);
@@ -383,14 +384,14 @@ TEST_CASE("a run that fails after reading its mesh file exits 1 and says the sta
           TDV_OK);
   const std::string scene = write_scene("kite_file", "duration = 0.05", "kind = file\nfile = " + file);
   const std::string out = scratch("kite_file_out");
-  std::remove((out + "/final.mesh").c_str());
+  std::filesystem::create_directories(out);
+  for (const char *name : {"scene.ini", "series.csv", "final.mesh", "status"})
+    std::ofstream(out + "/" + name) << "old " << name << "\n";
   run_result r = run_tdv("run " + scene + " --out " + out, "kite_file");
-  CHECK(r.status == 1);
+  CHECK(r.status == 2);
   CHECK(r.err.find("measure: 0 cells") != std::string::npos);
-  CHECK(r.err.find("the last good state was not written: measure: 0 cells") !=
-        std::string::npos);
-  CHECK(r.err.find("written to") == std::string::npos);
-  CHECK(slurp(out + "/final.mesh").empty());
+  for (const char *name : {"scene.ini", "series.csv", "final.mesh", "status"})
+    CHECK(slurp(out + "/" + name) == std::string("old ") + name + "\n");
 
   // An unreadable mesh file stays bad input.
   r = run_tdv("run " + write_scene("no_file", "duration = 0.05", "kind = file\nfile = " +

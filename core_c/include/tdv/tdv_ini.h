@@ -91,10 +91,22 @@ tdv_status tdv_ini_load_string(const char *text, const char *name,
 /** Apply one command-line override "section.key=value" with the same
  *  checks (messages name "--set section.key"; blanks around the parts are
  *  ignored; the first '.' ends the section).  Marks the section present.
+ *  A text value holding a control character (a line break) or a ';' is
+ *  refused: scene.ini could not give it back (a ';' starts a comment).
  *  TDV_EPARSE for a bad assignment or value, TDV_EINVAL as for loading,
  *  TDV_ENOMEM.  On failure target is unchanged. */
 tdv_status tdv_ini_set(const char *assignment, const tdv_ini_schema *schema,
                        void *target, tdv_err *err);
+
+/** The one rule for a number in tdv's text files (scenes, kites, mesh
+ *  files, a run's series.csv): the token s[0..n), followed in s by a NUL
+ *  or a blank, spelled [+-] (digits [. digits] | . digits) [(e|E) [+-]
+ *  digits] in the C locale, read as its nearest double (underflow gives 0
+ *  or a subnormal, so every %.17g text reads back).  Hex floats, "inf",
+ *  "nan", "1_000", "1,5" are not numbers here.  TDV_OK with *out;
+ *  TDV_EPARSE when the token is not such a number; TDV_ERANGE when it
+ *  overflows a double ("1e999").  *out untouched on failure. */
+tdv_status tdv_ini_decimal(const char *s, size_t n, double *out);
 
 /** Write the resolved values as an INI text that loads back to the same
  *  struct: present sections (and those without a flag) in schema order,

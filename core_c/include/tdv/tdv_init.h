@@ -59,6 +59,10 @@ typedef struct tdv_init_opts {
                            the face centroids are removed; default 0.75 */
 } tdv_init_opts;
 
+/** Largest nx or ny accepted (the scene's range too): 2^15 x 2^15 points
+ *  still fit the int32 ids of vertices and of the 6 n half-edges. */
+#define TDV_INIT_MAX_SIDE 32768
+
 /** The reference code's values (above). */
 tdv_init_opts tdv_init_opts_default(void);
 

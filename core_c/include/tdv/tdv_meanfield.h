@@ -79,8 +79,19 @@ typedef struct tdv_meanfield_scene {
   int has_ensemble;             /* [ensemble] present: replaces the ODE */
   int triangles;                /* [ensemble] triangles */
   const char *path;             /* file the scene came from (messages); not owned */
-  int line[TDV_MF_SCENE_NKEYS]; /* line each key was given on; 0 not, -1 by --set */
+  const char *run_path;         /* series.csv values were adopted from, or NULL; not owned */
+  int line[TDV_MF_SCENE_NKEYS]; /* where each key was given: > 0 its line in path, 0 not
+                                   given, TDV_MF_GIVEN_BY_SET, -1 - L from line L of
+                                   run_path */
 } tdv_meanfield_scene;
+
+/** line[] entry of a key given by --set. */
+#define TDV_MF_GIVEN_BY_SET (-1)
+
+/** Most rows of a series (duration / output_dt + 1): the rows and their
+ *  times are held in memory, about 100 bytes a row.  More is refused by
+ *  tdv_meanfield_scene_check naming [run] duration and output_dt. */
+#define TDV_MF_MAX_ROWS 10000000
 
 /** Defaults (docs/meanfield.md): seed 0 (still required in files),
  *  duration 5, output_dt 0.01, q_init 0.4, N_init 0.5, N_angle 0, q0 0.3,
@@ -90,21 +101,37 @@ typedef struct tdv_meanfield_scene {
  *  10^5 triangles; every optional component absent. */
 void tdv_meanfield_scene_default(tdv_meanfield_scene *s);
 
-/** Defaults, then the file at path, then tdv_meanfield_scene_check.
- *  TDV_EIO (unreadable) or TDV_EPARSE ("path:line: [section] key: ...").
- *  path must outlive s (kept for messages). */
+/** Defaults, then the file at path (each key's range checked, not the
+ *  combinations: call tdv_meanfield_scene_check once after the last
+ *  override, so the result does not depend on their order).  TDV_EIO
+ *  (unreadable) or TDV_EPARSE ("path:line: [section] key: ...").  path
+ *  must outlive s (kept for messages). */
+tdv_status tdv_meanfield_scene_read(const char *path, tdv_meanfield_scene *s, tdv_err *err);
+
+/** tdv_meanfield_scene_read, then tdv_meanfield_scene_check. */
 tdv_status tdv_meanfield_scene_load(const char *path, tdv_meanfield_scene *s, tdv_err *err);
 
-/** One "section.key=value" override (tdv_ini_set), then the check.
- *  TDV_EPARSE naming "--set" on error; s may be partly changed then. */
+/** One "section.key=value" override (tdv_ini_set: the key's range), marked
+ *  as given by --set; no combination check.  TDV_EPARSE naming "--set" on
+ *  error; s unchanged then. */
 tdv_status tdv_meanfield_scene_set(tdv_meanfield_scene *s, const char *assignment, tdv_err *err);
+
+/** Set the double [section] key to value taken from line `line` of the
+ *  run's series.csv at path (kept in s for messages: must outlive it),
+ *  with the key's range checked as for a file.  TDV_EPARSE
+ *  "path:line: [section] key = v from this run is outside [lo, hi]";
+ *  TDV_EINVAL for a key the schema lacks or that is not a double, or
+ *  line < 1.  s unchanged on failure. */
+tdv_status tdv_meanfield_scene_adopt(tdv_meanfield_scene *s, const char *section, const char *key,
+                                     double value, const char *path, int line, tdv_err *err);
 
 /** Checks that need more than one key: q0 < 1/2; q_init in (0, mean q_T1)
  *  (at or below q0 the model starts without T1s, docs/meanfield.md §3.12);
- *  N_init < 1; output_dt <=
- *  duration; t_on < t_off; U_iso small enough that every threshold stays
- *  above q0 and sigma_phi(phi) > 0.  TDV_EPARSE naming path:line of the
- *  offending key (or "--set"). */
+ *  N_init < 1; output_dt <= duration; duration / output_dt below
+ *  TDV_MF_MAX_ROWS; t_on < t_off; U_iso small enough that every threshold
+ *  stays above q0 and sigma_phi(phi) > 0.  TDV_EPARSE naming where the
+ *  offending key came from: the scene's path:line, "--set", or the run's
+ *  series.csv:line. */
 tdv_status tdv_meanfield_scene_check(const tdv_meanfield_scene *s, tdv_err *err);
 
 /** 1 when [section] key was given, in the file or by --set; 0 when it has

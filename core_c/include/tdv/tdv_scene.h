@@ -143,14 +143,16 @@ tdv_status tdv_scene_set(tdv_scene *sc, const char *assignment, tdv_err *err);
 
 /** After load and overrides: resolve the defaults that depend on other keys
  *  (noise on the kind, ring_rate on rate), then the combination checks that
- *  a single key's range cannot express: dt <=
- *  duration; kind = file needs [initial] file; TDV_EPARSE naming the keys. */
+ *  a single key's range cannot express: dt <= duration; duration a whole
+ *  number of steps of dt (to 1e-9 relative round-off; refused, not
+ *  rounded); kind = file needs [initial] file; TDV_EPARSE naming the keys. */
 tdv_status tdv_scene_finish(tdv_scene *sc, tdv_err *err);
 
 /** Write the resolved scene (loads back to the same values). */
 tdv_status tdv_scene_write(FILE *out, const tdv_scene *sc, tdv_err *err);
 
-/** Number of steps the run makes: round(duration / dt). */
+/** Number of steps the run makes: duration / dt (a whole number after
+ *  tdv_scene_finish), rounded to remove its round-off. */
 long tdv_scene_steps(const tdv_scene *sc);
 
 #endif /* TDV_SCENE_H */

@@ -188,16 +188,25 @@ static int token_is(const char *s, size_t n, const char *word, int fold, int pre
   return 1;
 }
 
-/* One number, the token s[0..n) (s continues with a blank or NUL).
- * Decimal text only (C locale); "inf", "+inf", "-inf" when the key allows
- * inf; nan never.  Overflow ("1e999") is an error; underflow gives the
- * nearest double (0 or subnormal), as any decimal gives its nearest double,
- * so every %.17g written value reads back. */
+tdv_status tdv_ini_decimal(const char *s, size_t n, double *out) {
+  double v;
+  char *end;
+  if (!s || !out || n == 0 || decimal_len(s) != n) return TDV_EPARSE;
+  errno = 0;
+  v = strtod(s, &end);
+  if (end != s + n) return TDV_EPARSE; /* a caller's setlocale() changed the decimal point */
+  if (errno == ERANGE && isinf(v)) return TDV_ERANGE;
+  *out = v;
+  return TDV_OK;
+}
+
+/* One number, the token s[0..n) (s continues with a blank or NUL):
+ * tdv_ini_decimal's rule, and "inf", "+inf", "-inf" when the key allows
+ * inf; nan never. */
 static int parse_number(const tdv_ini_key *k, const char *s, size_t n, double *out,
                         char *why) {
   int len = n > 40 ? 40 : (int)n; /* quoted text in messages */
-  double v;
-  char *end;
+  double v = 0.0;
   if (token_is(s, n, "nan", 1, 1)) {
     snprintf(why, WHY_CHARS, "'%.*s': nan is not accepted", len, s);
     return 0;
@@ -209,18 +218,12 @@ static int parse_number(const tdv_ini_key *k, const char *s, size_t n, double *o
     }
     v = s[0] == '-' ? -INFINITY : INFINITY;
   } else {
-    if (decimal_len(s) != n) {
-      snprintf(why, WHY_CHARS, "'%.*s' is not a decimal number", len, s);
-      return 0;
-    }
-    errno = 0;
-    v = strtod(s, &end);
-    if (end != s + n) { /* a caller's setlocale() changed the decimal point */
-      snprintf(why, WHY_CHARS, "'%.*s' is not a number in the C locale", len, s);
-      return 0;
-    }
-    if (errno == ERANGE && isinf(v)) {
-      snprintf(why, WHY_CHARS, "'%.*s' overflows a double", len, s);
+    const tdv_status st = tdv_ini_decimal(s, n, &v);
+    if (st != TDV_OK) {
+      snprintf(why, WHY_CHARS,
+               st == TDV_ERANGE ? "'%.*s' overflows a double"
+                                : "'%.*s' is not a decimal number (C locale, no hex)",
+               len, s);
       return 0;
     }
   }
@@ -305,6 +308,14 @@ static int parse_value(const tdv_ini_key *k, const char *s, void *field, char *w
   }
   if (k->type == TDV_INI_STRING) {
     size_t len = strlen(s);
+    for (size_t i = 0; i < len; i++)
+      if ((unsigned char)s[i] < 0x20 || s[i] == 0x7f || s[i] == ';') {
+        snprintf(why, WHY_CHARS,
+                 s[i] == ';' ? "text holds a ';', which would start a comment in scene.ini"
+                             : "text holds a control character (byte %d), a line break or tab",
+                 (unsigned char)s[i]);
+        return 0;
+      }
     if (len + 1 > (size_t)k->max) {
       snprintf(why, WHY_CHARS, "text longer than %d characters", (int)k->max - 1);
       return 0;

@@ -17,9 +17,6 @@
 #include "internal.h"
 #include "tdv/tdv_init.h"
 
-/* Largest nx or ny accepted: 2^15 x 2^15 points still fit the int32 ids
- * of vertices and of the 6 n half-edges. */
-#define INIT_MAX_SIDE 32768
 
 tdv_init_opts tdv_init_opts_default(void) {
   tdv_init_opts o;
@@ -53,9 +50,9 @@ tdv_status tdv_init_opts_check(const tdv_init_opts *o, tdv_err *err) {
   if (!o) return TDV_FAIL(err, TDV_EINVAL, "init: NULL options");
   if (o->kind != TDV_INIT_LATTICE && o->kind != TDV_INIT_HARD_DISKS)
     return TDV_FAIL(err, TDV_EINVAL, "init: unknown kind %d", (int)o->kind);
-  if (o->nx < 2 || o->nx > INIT_MAX_SIDE || o->ny < 2 || o->ny > INIT_MAX_SIDE)
+  if (o->nx < 2 || o->nx > TDV_INIT_MAX_SIDE || o->ny < 2 || o->ny > TDV_INIT_MAX_SIDE)
     return TDV_FAIL(err, TDV_EINVAL, "init: nx = %d, ny = %d not in [2, %d]",
-                    (int)o->nx, (int)o->ny, INIT_MAX_SIDE);
+                    (int)o->nx, (int)o->ny, TDV_INIT_MAX_SIDE);
   if (!in_range(o->shear, -1.0, DBL_MAX, 1))
     return TDV_FAIL(err, TDV_EINVAL, "init: shear %g not > -1", o->shear);
   if (!in_range(o->lattice_noise, 0.0, DBL_MAX, 0))

@@ -14,6 +14,7 @@
 #include "internal.h"
 #include "tdv/tdv_elastic.h"
 #include "tdv/tdv_flatten.h"
+#include "tdv/tdv_init.h"
 #include "tdv/tdv_scene.h"
 
 #define OFF(field) offsetof(tdv_scene, field)
@@ -52,8 +53,9 @@ static const tdv_ini_key keys[] = {
      "steps between rows of series.csv"},
     {"initial", "kind", TDV_INI_CHOICE, OFF(initial_kind), 0, 0, initial_kinds, 0,
      "lattice | hard_disks | file"},
-    {"initial", "nx", TDV_INI_INT, OFF(nx), 3, 100000, NULL, 0, "points per row (lattice, disks)"},
-    {"initial", "ny", TDV_INI_INT, OFF(ny), 3, 100000, NULL, 0, "rows (lattice, disks)"},
+    {"initial", "nx", TDV_INI_INT, OFF(nx), 3, TDV_INIT_MAX_SIDE, NULL, 0,
+     "points per row (lattice, disks)"},
+    {"initial", "ny", TDV_INI_INT, OFF(ny), 3, TDV_INIT_MAX_SIDE, NULL, 0, "rows (lattice, disks)"},
     {"initial", "noise", TDV_INI_DOUBLE, OFF(noise), 0, 0.3, NULL, 0,
      "Gaussian noise per coordinate, mean edge lengths"},
     {"initial", "shear", TDV_INI_DOUBLE, OFF(shear), -0.9, 10, NULL, 0,
@@ -213,11 +215,24 @@ static void resolve_defaults(tdv_scene *sc) {
                                                              : TDV_DEFAULT_T1_REFRACTORY;
 }
 
-/* The combination checks of tdv_scene_finish. */
+/* duration / dt this close to an integer K is K steps: the round-off of a
+   decimal duration and dt (0.6 / 0.005 = 119.99999999999999), not a
+   fraction of a step. */
+#define STEPS_ROUNDOFF 1e-9
+
+/* The combination checks of tdv_scene_finish.  A duration that is no whole
+   number of steps is refused rather than rounded: the run would end at
+   another time than the scene says (nothing is silently clamped). */
 static tdv_status validate(const tdv_scene *sc, tdv_err *err) {
+  const double steps = sc->duration / sc->dt;
   if (sc->dt > sc->duration && sc->duration > 0)
     return TDV_FAIL(err, TDV_EPARSE, "scene %s: [run] dt = %g exceeds duration = %g", sc->path,
                     sc->dt, sc->duration);
+  if (fabs(steps - round(steps)) > STEPS_ROUNDOFF * fmax(1.0, steps))
+    return TDV_FAIL(err, TDV_EPARSE,
+                    "scene %s: [run] duration = %.17g is %.17g steps of dt = %.17g, not a whole "
+                    "number: make duration a multiple of dt",
+                    sc->path, sc->duration, steps, sc->dt);
   if (sc->initial_kind == TDV_INITIAL_FILE && sc->file[0] == '\0')
     return TDV_FAIL(err, TDV_EPARSE, "scene %s: [initial] kind = file needs [initial] file",
                     sc->path);

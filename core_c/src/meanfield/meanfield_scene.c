@@ -127,26 +127,60 @@ void tdv_meanfield_scene_default(tdv_meanfield_scene *s) {
   s->path = "(defaults)";
 }
 
-tdv_status tdv_meanfield_scene_load(const char *path, tdv_meanfield_scene *s, tdv_err *err) {
-  tdv_status st;
+tdv_status tdv_meanfield_scene_read(const char *path, tdv_meanfield_scene *s, tdv_err *err) {
   tdv_meanfield_scene_default(s);
   s->path = path;
-  st = tdv_ini_load_file(path, &schema, s, s->line, err);
-  if (st != TDV_OK) return st;
-  return tdv_meanfield_scene_check(s, err);
+  return tdv_ini_load_file(path, &schema, s, s->line, err);
+}
+
+tdv_status tdv_meanfield_scene_load(const char *path, tdv_meanfield_scene *s, tdv_err *err) {
+  tdv_status st = tdv_meanfield_scene_read(path, s, err);
+  return st != TDV_OK ? st : tdv_meanfield_scene_check(s, err);
+}
+
+/* The schema index of [section] key, or -1. */
+static int key_index(const char *section, size_t ns, const char *key, size_t nk) {
+  size_t i;
+  for (i = 0; i < sizeof keys / sizeof keys[0]; i++)
+    if (strlen(keys[i].section) == ns && !strncmp(keys[i].section, section, ns) &&
+        strlen(keys[i].name) == nk && !strncmp(keys[i].name, key, nk))
+      return (int)i;
+  return -1;
 }
 
 tdv_status tdv_meanfield_scene_set(tdv_meanfield_scene *s, const char *assignment, tdv_err *err) {
-  size_t i;
+  const char *dot, *eq;
+  int k;
   tdv_status st = tdv_ini_set(assignment, &schema, s, err);
   if (st != TDV_OK) return st;
-  for (i = 0; i < sizeof keys / sizeof keys[0]; i++) {
-    const size_t ns = strlen(keys[i].section), nk = strlen(keys[i].name);
-    if (!strncmp(assignment, keys[i].section, ns) && assignment[ns] == '.' &&
-        !strncmp(assignment + ns + 1, keys[i].name, nk) && assignment[ns + 1 + nk] == '=')
-      s->line[i] = -1;
+  /* tdv_ini_set accepted it: "section.key=value", blanks around the names. */
+  eq = strchr(assignment, '=');
+  dot = memchr(assignment, '.', (size_t)(eq - assignment));
+  {
+    const char *sec = assignment, *key = dot + 1, *kend = eq;
+    const char *send = dot;
+    while (*sec == ' ' || *sec == '\t') sec++;
+    while (send > sec && (send[-1] == ' ' || send[-1] == '\t')) send--;
+    while (*key == ' ' || *key == '\t') key++;
+    while (kend > key && (kend[-1] == ' ' || kend[-1] == '\t')) kend--;
+    k = key_index(sec, (size_t)(send - sec), key, (size_t)(kend - key));
   }
-  return tdv_meanfield_scene_check(s, err);
+  if (k >= 0) s->line[k] = TDV_MF_GIVEN_BY_SET;
+  return TDV_OK;
+}
+
+tdv_status tdv_meanfield_scene_adopt(tdv_meanfield_scene *s, const char *section, const char *key,
+                                     double value, const char *path, int line, tdv_err *err) {
+  const int k = key_index(section, strlen(section), key, strlen(key));
+  if (k < 0 || keys[k].type != TDV_INI_DOUBLE || line < 1 || !path)
+    return TDV_FAIL(err, TDV_EINVAL, "meanfield: cannot adopt [%s] %s", section, key);
+  if (!(value >= keys[k].min && value <= keys[k].max))
+    return TDV_FAIL(err, TDV_EPARSE, "%s:%d: [%s] %s = %.17g from this run is outside [%.15g, %.15g]",
+                    path, line, section, key, value, keys[k].min, keys[k].max);
+  memcpy((char *)s + keys[k].offset, &value, sizeof value);
+  s->line[k] = -1 - line;
+  s->run_path = path;
+  return TDV_OK;
 }
 
 tdv_status tdv_meanfield_scene_write(FILE *out, const tdv_meanfield_scene *s, tdv_err *err) {
@@ -154,7 +188,8 @@ tdv_status tdv_meanfield_scene_write(FILE *out, const tdv_meanfield_scene *s, td
 }
 
 /* The line entry of [section] key: > 0 its line in the file, -1 given by
-   --set, 0 not given (also for a name the schema lacks). */
+   --set, -1 - L taken from line L of the run's series.csv, 0 not given
+   (also for a name the schema lacks). */
 static int given_at(const tdv_meanfield_scene *s, const char *section, const char *key) {
   size_t i;
   for (i = 0; i < sizeof keys / sizeof keys[0]; i++)
@@ -166,12 +201,15 @@ int tdv_meanfield_scene_given(const tdv_meanfield_scene *s, const char *section,
   return given_at(s, section, key) != 0;
 }
 
-/* Where key k was given, for messages: "path:line", "--set" or "path". */
+/* Where key k was given, for messages: "path:line" of the scene or of the
+   run's series.csv, "--set" or "path". */
 static const char *where(const tdv_meanfield_scene *s, const char *section, const char *key,
                          char *buf, size_t cap) {
   const int line = given_at(s, section, key);
-  if (line < 0) return "--set";
-  if (line > 0)
+  if (line == TDV_MF_GIVEN_BY_SET) return "--set";
+  if (line < 0)
+    snprintf(buf, cap, "%s:%d", s->run_path ? s->run_path : "series.csv", -1 - line);
+  else if (line > 0)
     snprintf(buf, cap, "%s:%d", s->path, line);
   else
     snprintf(buf, cap, "%s", s->path);
@@ -223,6 +261,10 @@ tdv_status tdv_meanfield_scene_check(const tdv_meanfield_scene *s, tdv_err *err)
   if (!(s->output_dt <= s->duration))
     CHECK_FAIL("run", "output_dt", "[run] output_dt = %g exceeds duration = %g", s->output_dt,
                s->duration);
+  if (!(s->duration / s->output_dt < TDV_MF_MAX_ROWS))
+    CHECK_FAIL("run", "output_dt",
+               "[run] duration = %g / output_dt = %g gives %.3g rows of series.csv; at most %d",
+               s->duration, s->output_dt, s->duration / s->output_dt + 1.0, TDV_MF_MAX_ROWS);
   if (s->has_feedback && !(s->fb_t_on < s->fb_t_off))
     CHECK_FAIL("strain_feedback", "t_off", "[strain_feedback] t_off = %g must exceed t_on = %g",
                s->fb_t_off, s->fb_t_on);

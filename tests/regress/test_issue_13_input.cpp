@@ -1,0 +1,296 @@
+// test_issue_13_input.cpp -- issue 13: bad input refused where it enters
+// (exit 2 naming where), output folders that never mix two runs, and
+// scene.ini files that reproduce their run.  Each case is the issue's
+// minimal input, run through the program.
+#include <catch2/catch.hpp>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+extern "C" {
+#include "tdv/tdv_scene.h"
+}
+
+#include "program.h"
+
+namespace {
+
+using tdvt::run_result;
+using tdvt::slurp;
+
+std::string scratch(const std::string &name) { return "/tmp/tdv_issue13_" + name; }
+
+std::string write_file(const std::string &name, const std::string &text) {
+  const std::string path = scratch(name);
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+// A small lattice scene (8 x 6, 10 steps) with extra [run] lines.
+std::string scene(const std::string &name, const std::string &run_extra = "",
+                  const std::string &rest = "") {
+  return write_file(name + ".ini", "[run]\nseed = 3\ndt = 0.005\nduration = 0.05\n" + run_extra +
+                                       "\n[initial]\nnx = 8\nny = 6\n[output]\npictures = 0\n" +
+                                       rest);
+}
+
+run_result tdv(const std::string &args, const std::string &tag) {
+  return tdvt::run_tdv(args, scratch(tag + "_io"));
+}
+
+bool has(const std::string &text, const std::string &part) {
+  return text.find(part) != std::string::npos;
+}
+
+// The resolved text of a scene file with overrides (tdv_scene_write).
+std::string resolved(const std::string &path, const std::vector<std::string> &sets) {
+  tdv_scene sc = tdv_scene_default();
+  tdv_err err{};
+  REQUIRE(tdv_scene_load(path.c_str(), &sc, &err) == TDV_OK);
+  for (const std::string &s : sets) REQUIRE(tdv_scene_set(&sc, s.c_str(), &err) == TDV_OK);
+  REQUIRE(tdv_scene_finish(&sc, &err) == TDV_OK);
+  char *text = nullptr;
+  size_t len = 0;
+  FILE *f = open_memstream(&text, &len);
+  REQUIRE(f);
+  REQUIRE(tdv_scene_write(f, &sc, &err) == TDV_OK);
+  fclose(f);
+  std::string out(text, len);
+  free(text);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("issue 13: a duration that is no whole number of steps is refused, not rounded",
+          "[regress][issue13]") {
+  // duration 0.0076 / dt 0.005 = 1.52 steps: the run used to make 2 steps
+  // and end at t = 0.01.
+  run_result r = tdv("run " + scene("frac", "") + " --set run.duration=0.0076 --out " +
+                         scratch("frac_out"),
+                     "frac");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "[run] duration = 0.0076 is 1.52 steps of dt"));
+  // 0.6 / 0.005 = 119.99999999999999 in doubles is 120 steps, accepted.
+  r = tdv("run " + scene("whole") + " --set run.duration=0.6 --set run.output_every=60 --out " +
+              scratch("whole_out"),
+          "whole");
+  CHECK(r.status == 0);
+  CHECK(tdvt::count_lines(scratch("whole_out") + "/series.csv") == 4); // header, t = 0, 0.3, 0.6
+}
+
+TEST_CASE("issue 13: initial conditions the schema accepts but cannot be built exit 2 naming the keys",
+          "[regress][issue13]") {
+  // nx = ny = 3: one interior cell; the run used to fail at its first row
+  // with exit 1.
+  run_result r = tdv("run " + scene("n3") + " --set initial.nx=3 --set initial.ny=3 --out " +
+                         scratch("n3_out"),
+                     "n3");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "[initial] kind = lattice, nx = 3, ny = 3: no patch to run"));
+  CHECK(!std::filesystem::exists(scratch("n3_out")));
+  // nx = 100000 is beyond the builder's 32768: the schema's range now.
+  r = tdv("run " + scene("nbig") + " --set initial.nx=100000 --out " + scratch("nbig_out"), "nbig");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "--set initial.nx: '100000' is outside [3, 32768]"));
+  const std::string in_file =
+      write_file("nfile.ini", "[run]\nseed = 3\n[initial]\nnx = 100000\n");
+  r = tdv("check " + in_file, "nfile");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, in_file + ":4: [initial] nx: '100000' is outside [3, 32768]"));
+}
+
+TEST_CASE("issue 13: bad input into an existing output folder leaves its files as they were",
+          "[regress][issue13]") {
+  const std::string out = scratch("keep_out");
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(out);
+  for (const char *name : {"scene.ini", "series.csv", "final.mesh"})
+    std::ofstream(out + "/" + name) << "old\n";
+  // A scene error, and an initial condition that cannot be built.
+  for (const std::string &set : {std::string("run.dt=2"), std::string("initial.nx=3")}) {
+    const run_result r = tdv("run " + scene("keep") + " --set " + set +
+                                 (set == "initial.nx=3" ? " --set initial.ny=3" : "") +
+                                 " --out " + out,
+                             "keep");
+    CHECK(r.status == 2);
+    for (const char *name : {"scene.ini", "series.csv", "final.mesh"})
+      CHECK(slurp(out + "/" + name) == "old\n");
+    CHECK(!std::filesystem::exists(out + "/status"));
+  }
+}
+
+TEST_CASE("issue 13: a second run into a folder in use exits 2 naming the folder",
+          "[regress][issue13]") {
+  // The lock of a run in progress, held here: flock on DIR/.lock.
+  const std::string out = scratch("locked_out");
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(out);
+  const int fd = open((out + "/.lock").c_str(), O_RDWR | O_CREAT, 0666);
+  REQUIRE(fd >= 0);
+  REQUIRE(flock(fd, LOCK_EX | LOCK_NB) == 0);
+  run_result r = tdv("run " + scene("locked") + " --out " + out, "locked");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "output folder " + out + " is in use by another run"));
+  CHECK(!std::filesystem::exists(out + "/series.csv"));
+  r = tdv("meanfield " + std::string(TDV_SOURCE_DIR) + "/cases/meanfield/default.ini --out " + out,
+          "locked_mf");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "is in use by another run"));
+  // Released, the same run goes through (and takes the lock itself).
+  close(fd);
+  r = tdv("run " + scene("locked") + " --out " + out, "locked");
+  CHECK(r.status == 0);
+}
+
+TEST_CASE("issue 13: an --out longer than the path buffers is refused, not cut",
+          "[regress][issue13]") {
+  const std::string longer = "/tmp/" + std::string(1100, 'd');
+  run_result r = tdv("run " + scene("long") + " --out " + longer, "long");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "--out: a folder name of 1105 characters; at most 1000"));
+  r = tdv("run --resume " + longer, "long_resume");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "--resume: a folder name of 1105 characters; at most 1000"));
+}
+
+TEST_CASE("issue 13: text values that scene.ini could not give back are refused",
+          "[regress][issue13]") {
+  const std::string out = scratch("text_out");
+  run_result r = tdv("run " + scene("text") + " --set 'initial.file=a ; b' --out " + out, "text");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "--set initial.file: text holds a ';'"));
+  r = tdv("run " + scene("text") + " --set \"$(printf 'initial.file=a\\nb')\" --out " + out, "text");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "--set initial.file: text holds a control character (byte 10)"));
+}
+
+TEST_CASE("issue 13: every scene.ini a run writes loads back to the scene it ran",
+          "[regress][issue13]") {
+  // Overrides of every type (double, int, choice, text, a section turned
+  // on by --set), the defaults that depend on other keys, and inf.
+  const std::vector<std::vector<std::string>> cases = {
+      {},
+      {"run.dt=0.0025", "run.duration=0.025", "initial.shear=-0.125", "initial.noise=0"},
+      {"flatten.relax=inf", "tension.law=power", "passive.ring=dynamic", "t1.threshold=0.06"},
+      {"source.strength=0.5", "source.angle=1e-300", "output.events=1", "passive.rate=0.1"},
+  };
+  int k = 0;
+  for (const std::vector<std::string> &sets : cases) {
+    const std::string in = scene("reload"), out = scratch("reload_out" + std::to_string(k++));
+    std::string args = "run " + in + " --out " + out;
+    for (const std::string &s : sets) args += " --set " + s;
+    INFO(args);
+    const run_result r = tdv(args, "reload");
+    REQUIRE(r.status == 0);
+    // The written file, loaded as a scene, resolves to the text of the
+    // scene that ran; writing it again gives its own keys back.
+    CHECK(resolved(out + "/scene.ini", {}) == resolved(in, sets));
+    const run_result again = tdv("run " + out + "/scene.ini --out " + out + "_again", "reload");
+    CHECK(again.status == 0);
+    CHECK(slurp(out + "_again/series.csv") == slurp(out + "/series.csv"));
+  }
+  // The mean-field model's scene.ini, from the file and from --set.
+  const std::string mf = std::string(TDV_SOURCE_DIR) + "/cases/meanfield/default.ini";
+  const std::string mfo = scratch("reload_mf");
+  REQUIRE(tdv("meanfield " + mf + " --set meanfield.q0=0.25 --set source.strength=0.1 --out " + mfo,
+              "reload_mf")
+              .status == 0);
+  REQUIRE(tdv("meanfield " + mfo + "/scene.ini --out " + mfo + "_again", "reload_mf").status == 0);
+  CHECK(slurp(mfo + "_again/series.csv") == slurp(mfo + "/series.csv"));
+}
+
+TEST_CASE("issue 13: tdv kite on an empty folder exits 2", "[regress][issue13]") {
+  const std::string dir = scratch("empty_kites");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const run_result r = tdv("kite " + dir, "empty_kites");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "no kite.ini and no case directories"));
+}
+
+namespace {
+
+// tdv meanfield --from-run RUN on a series.csv of the given bytes, into a
+// fresh --out that must stay absent when the input is refused.
+run_result from_run(const std::string &tag, const std::string &csv) {
+  const std::string run = scratch("mfrun_" + tag), out = scratch("mfrun_" + tag + "_out");
+  std::filesystem::remove_all(run);
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(run);
+  std::ofstream(run + "/series.csv", std::ios::binary) << csv;
+  const run_result r = tdv("meanfield " + std::string(TDV_SOURCE_DIR) +
+                               "/cases/meanfield/default.ini --set meanfield.q0=0.3 --from-run " +
+                               run + " --out " + out,
+                           "mfrun_" + tag);
+  if (r.status != 0) CHECK(!std::filesystem::exists(out));
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("issue 13: --from-run refuses cut, short and malformed series.csv naming the line",
+          "[regress][issue13]") {
+  const std::string head = "t,q,N,aspect_ratio\n0,0.4,0.5,1\n0.5,0.41,0.5,1.004\n";
+  // A whole file runs.
+  CHECK(from_run("whole", head + "1,0.42,0.5,1.00852\n").status == 0);
+  // CRLF line ends are text too.
+  CHECK(from_run("crlf", "t,q,N\r\n0,0.4,0.5\r\n1,0.42,0.5\r\n").status == 0);
+  // The last row cut in the middle of a number.
+  run_result r = from_run("cut", head + "1,0.42,0.5,1.008");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "series.csv:4: line has no line end: the file is cut in the middle of a row"));
+  // A row shorter (and one longer) than the header.
+  r = from_run("short", head + "1,0.42,0.5\n");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "series.csv:4: row of 3 fields, the header has 4"));
+  r = from_run("long", head + "1,0.42,0.5,1,7\n");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "series.csv:4: row of 5 fields, the header has 4"));
+  // Hex floats: one number rule with the scene reader.
+  r = from_run("hex", head + "1,0x1p-1,0.5,1\n");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "series.csv:4: column 'q': '0x1p-1' is not a finite decimal number"));
+  // A NUL byte is not a long line.
+  r = from_run("nul", head + std::string("1,0.42\0,0.5,1\n", 15));
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "series.csv:4: line holds a NUL byte"));
+  // Times out of the scene's range (a span of 2e6 tau > 1e6): refused at the
+  // row they come from, before anything is written.
+  r = from_run("times", "t,q,N\n0,0.4,0.5\n2e6,0.42,0.5\n");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "series.csv:3: [run] duration = 2000000 from this run is outside [1e-09, 1000000]"));
+  // The combination check names the row a value came from.
+  r = from_run("qinit", "t,q,N\n0,0.7,0.5\n1,0.42,0.5\n");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "series.csv:2: [meanfield] q_init = 0.7 outside (0, mean q_T1)"));
+  // An empty file, and a folder where series.csv should be.
+  r = from_run("empty", "");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "series.csv: empty: no header line"));
+  const std::string run = scratch("mfrun_dir");
+  std::filesystem::remove_all(run);
+  std::filesystem::create_directories(run + "/series.csv");
+  r = tdv("meanfield " + std::string(TDV_SOURCE_DIR) + "/cases/meanfield/default.ini --from-run " +
+              run + " --out " + scratch("mfrun_dir_out"),
+          "mfrun_dir");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "series.csv: a folder, not a series.csv file"));
+}
+
+TEST_CASE("issue 13: tdv meanfield with more rows than the limit exits 2 naming the keys",
+          "[regress][issue13]") {
+  const run_result r = tdv("meanfield " + std::string(TDV_SOURCE_DIR) +
+                               "/cases/meanfield/default.ini --set run.duration=1e6 --set "
+                               "run.output_dt=1e-9 --out " + scratch("rows_out"),
+                           "rows");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "--set: [run] duration = 1e+06 / output_dt = 1e-09 gives 1e+15 rows of "
+                   "series.csv; at most 10000000"));
+}
