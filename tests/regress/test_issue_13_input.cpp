@@ -89,6 +89,7 @@ TEST_CASE("issue 13: initial conditions the schema accepts but cannot be built e
           "[regress][issue13]") {
   // nx = ny = 3: one interior cell; the run used to fail at its first row
   // with exit 1.
+  std::filesystem::remove_all(scratch("n3_out"));
   run_result r = tdv("run " + scene("n3") + " --set initial.nx=3 --set initial.ny=3 --out " +
                          scratch("n3_out"),
                      "n3");
