@@ -82,7 +82,7 @@ target_link_libraries(tdv_bench PUBLIC tdv_app_support tdv_geom_cgal tdv_oracle 
 # The command-line program: app/tdv.c dispatches to app/cmd_<name>.c.  tdv.c
 # is the only caller of exit().
 file(GLOB TDV_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/cmd_*.c
-     ${CMAKE_CURRENT_SOURCE_DIR}/app/sweep_*.c)
+     ${CMAKE_CURRENT_SOURCE_DIR}/app/sweep_*.c ${CMAKE_CURRENT_SOURCE_DIR}/app/run_series.c)
 add_executable(tdv app/tdv.c ${TDV_APP_SOURCES})
 target_compile_options(tdv PRIVATE ${TDV_WARNINGS})
 target_link_libraries(tdv PRIVATE tdv_bench tdv_app_support tdv_geom_cgal tdv_oracle tdv_core

@@ -24,7 +24,13 @@ static tdv_status run_case(const char *ini, const tables *g, tdv_kite_result *r,
                            tdv_err *err) {
   tdv_kite k;
   tdv_status st = tdv_kite_load(ini, &g->exact, &k, err);
-  return st != TDV_OK ? st : tdv_kite_eval(&k, &g->exact, &g->naive, r, err);
+  if (st == TDV_OK) st = tdv_kite_eval(&k, &g->exact, &g->naive, r, err);
+  if (st == TDV_ERANGE) { /* a derived quantity of this file's values overflows */
+    char why[sizeof err->msg];
+    snprintf(why, sizeof why, "%s", err->msg);
+    snprintf(err->msg, sizeof err->msg, "%.120s: %.120s", ini, why);
+  }
+  return st;
 }
 
 /* ---- one case: JSON ----------------------------------------------------- */

@@ -504,6 +504,9 @@ int tdv_cmd_run(int argc, char **argv) {
       return TDV_EXIT_USAGE;
     }
   }
+  /* A stop asked for from here on ends the run resumably, even one that
+     arrives while the input is checked (a sweep stopped as it starts). */
+  tdv_app_catch_stop();
   /* The whole input is checked before DIR is touched: a bad initial
      condition leaves an old run's files as they were. */
   tdv_geom_cgal(&geo, (tdv_predicates)sc.predicates, (tdv_constructions)sc.constructions);
@@ -519,7 +522,6 @@ int tdv_cmd_run(int argc, char **argv) {
     tdv_app_report("run", s, &err);
     return s == TDV_EPARSE ? TDV_EXIT_USAGE : TDV_EXIT_FAILED;
   }
-  tdv_app_catch_stop();
   write_status(&rf, "running");
   s = run(&sc, &rf, sim, resume != NULL, &mark, stop_after, &out, &err);
   if (s != TDV_OK) {

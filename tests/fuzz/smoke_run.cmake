@@ -1,5 +1,6 @@
-# cmake -P script behind the "fuzz: ini smoke" test (see smoke.cmake).
-# In: CLANG (may be NOTFOUND), OUT (scratch dir), SECONDS, INIH_LIBS ('|'-separated).
+# cmake -P script behind the "fuzz: TARGET smoke" tests (see smoke.cmake).
+# In: TARGET (ini, mesh, series), CLANG (may be NOTFOUND), OUT (scratch
+# dir), SECONDS, INIH_LIBS ('|'-separated).
 include(${CMAKE_CURRENT_LIST_DIR}/fuzz_sources.cmake)
 string(REPLACE "|" ";" inih_libs "${INIH_LIBS}")
 file(REMOVE_RECURSE ${OUT})
@@ -27,19 +28,22 @@ foreach(dir ${TDV_FUZZ_INCLUDES})
 endforeach()
 execute_process(COMMAND ${CLANG} -std=c11 -Wall -Wextra -Werror -Wpedantic -Wshadow
                         -ffp-contract=off ${TDV_FUZZ_FLAGS} ${includes}
-                        ${TDV_FUZZ_HARNESS} ${TDV_FUZZ_CORE_SOURCES} ${inih_libs} -lm
-                        -o ${OUT}/fuzz_ini
+                        ${TDV_FUZZ_${TARGET}_SOURCES} ${inih_libs} -lm
+                        -o ${OUT}/fuzz_${TARGET}
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "fuzz smoke: the harness does not compile")
+  message(FATAL_ERROR "fuzz smoke: the ${TARGET} harness does not compile")
 endif()
 
 # New inputs go to the scratch corpus (first dir), never into the source tree;
 # a fixed -seed makes the run repeatable up to its time limit.
-execute_process(COMMAND ${OUT}/fuzz_ini -max_total_time=${SECONDS} -seed=1 -timeout=10
-                        -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1
-                        -dict=${CMAKE_CURRENT_LIST_DIR}/fuzz_ini.dict
-                        -artifact_prefix=${OUT}/ ${OUT}/corpus ${CMAKE_CURRENT_LIST_DIR}/corpus
+set(dict "")
+if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/fuzz_${TARGET}.dict)
+  set(dict -dict=${CMAKE_CURRENT_LIST_DIR}/fuzz_${TARGET}.dict)
+endif()
+execute_process(COMMAND ${OUT}/fuzz_${TARGET} -max_total_time=${SECONDS} -seed=1 -timeout=10
+                        -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 ${dict}
+                        -artifact_prefix=${OUT}/ ${OUT}/corpus ${TDV_FUZZ_${TARGET}_CORPUS}
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "fuzz smoke: libFuzzer exit ${rc}; crashing input in ${OUT}/")

@@ -298,8 +298,8 @@ TEST_CASE("`tdv run`: a flattening that inverts a triangle exits 1 naming step, 
   // The last good state is the start, bit for bit (positions, tensions).
   tdv_mesh *m0 = nullptr, *m1 = nullptr;
   tdv_fields *f0 = nullptr, *f1 = nullptr;
-  REQUIRE(tdv_mesh_io_read(mesh.c_str(), &m0, &f0, nullptr, nullptr) == TDV_OK);
-  REQUIRE(tdv_mesh_io_read((dir + "/out/final.mesh").c_str(), &m1, &f1, nullptr, nullptr) ==
+  REQUIRE(tdv_mesh_io_read(mesh.c_str(), nullptr, &m0, &f0, nullptr, nullptr) == TDV_OK);
+  REQUIRE(tdv_mesh_io_read((dir + "/out/final.mesh").c_str(), nullptr, &m1, &f1, nullptr, nullptr) ==
           TDV_OK);
   mesh_ptr g0(m0), g1(m1);
   fields_ptr h0(f0), h1(f1);
@@ -361,7 +361,7 @@ TEST_CASE("`tdv run`: a non-finite number in a mesh file exits 2 naming file and
     INFO(e.section << ": " << r.err);
     CHECK(r.status == 2);
     CHECK(r.err.find(bad + ":" + std::to_string(line) + ":") != std::string::npos);
-    CHECK(r.err.find("is not a finite number") != std::string::npos);
+    CHECK(r.err.find("is not a finite decimal number") != std::string::npos);
   }
   // The unedited file runs.
   run_result r = run_tdv("run '" + file_scene(dir, good, "duration = 0.05") + "' --out '" + dir + "/ok'", dir);

@@ -8,8 +8,11 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -294,4 +297,151 @@ TEST_CASE("issue 13: tdv meanfield with more rows than the limit exits 2 naming 
   CHECK(r.status == 2);
   CHECK(has(r.err, "--set: [run] duration = 1e+06 / output_dt = 1e-09 gives 1e+15 rows of "
                    "series.csv; at most 10000000"));
+}
+
+namespace {
+
+// The text of a mesh file (tdv_mesh_io.h, version 2) for corners xy and
+// counter-clockwise triangles tri as given: every half-edge of a face, the
+// twin of a face's half-edge that no face holds on the boundary (face -1),
+// cell flags 1 for vertices with no boundary half-edge, tensions 1 and 0.
+std::string mesh_text(const std::vector<std::array<double, 2>> &xy,
+                      const std::vector<std::array<int, 3>> &tri) {
+  std::vector<std::array<int, 3>> he; // orig, dest, face
+  for (size_t f = 0; f < tri.size(); f++)
+    for (int k = 0; k < 3; k++) he.push_back({tri[f][k], tri[f][(k + 1) % 3], (int)f});
+  const size_t inner = he.size();
+  std::vector<int> boundary(xy.size(), 0);
+  for (size_t i = 0; i < inner; i++) {
+    bool twin = false;
+    for (size_t j = 0; j < inner; j++) twin = twin || (he[j][0] == he[i][1] && he[j][1] == he[i][0]);
+    if (!twin) {
+      he.push_back({he[i][1], he[i][0], -1});
+      boundary[(size_t)he[i][0]] = boundary[(size_t)he[i][1]] = 1;
+    }
+  }
+  std::ostringstream s;
+  s.precision(17);
+  s << "# tdv mesh 2\nvertices " << xy.size() << "\n";
+  for (size_t v = 0; v < xy.size(); v++)
+    s << v << " " << xy[v][0] << " " << xy[v][1] << " " << xy[v][0] << " " << xy[v][1] << " "
+      << (boundary[v] ? 0 : 1) << "\n";
+  s << "faces " << tri.size() << "\n";
+  for (size_t f = 0; f < tri.size(); f++)
+    s << f << " " << tri[f][0] << " " << tri[f][1] << " " << tri[f][2] << " 0 0 0\n";
+  s << "half-edges " << he.size() << "\n";
+  for (size_t h = 0; h < he.size(); h++)
+    s << h << " " << he[h][0] << " " << he[h][1] << " " << he[h][2] << " 1 0\n";
+  return s.str();
+}
+
+// A kite a b c d: faces (a, b, c) and (b, a, d), counter-clockwise.
+const std::vector<std::array<double, 2>> kKite = {{0, 0}, {1, 0}, {0.5, 0.8}, {0.5, -0.7}};
+const std::vector<std::array<int, 3>> kKiteFaces = {{0, 1, 2}, {1, 0, 3}};
+
+// tdv run on a scene whose initial condition is this mesh file.
+run_result run_mesh(const std::string &tag, const std::string &text) {
+  const std::string file = write_file(tag + ".mesh", text);
+  return tdv("run " + scene(tag + "_scene", "", "") + " --set initial.kind=file --set initial.file=" +
+                 file + " --out " + scratch(tag + "_out"),
+             tag);
+}
+
+}  // namespace
+
+TEST_CASE("issue 13: mesh files whose faces are no disk are refused at load",
+          "[regress][issue13]") {
+  // Two kites side by side: two components, two boundary loops.
+  std::vector<std::array<double, 2>> two = kKite;
+  for (auto p : kKite) two.push_back({p[0] + 3, p[1]});
+  std::vector<std::array<int, 3>> two_faces = kKiteFaces;
+  for (auto t : kKiteFaces) two_faces.push_back({t[0] + 4, t[1] + 4, t[2] + 4});
+  run_result r = run_mesh("two", mesh_text(two, two_faces));
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "two.mesh:11: the faces do not form a disk"));
+  CHECK(has(r.err, "more than one loop"));
+  // A closed surface: the four faces of a tetrahedron (any positions).
+  const std::vector<std::array<double, 2>> tet = {{0, 0}, {1, 0}, {0, 1}, {0.3, 0.3}};
+  const std::vector<std::array<int, 3>> tet_faces = {{0, 1, 2}, {0, 3, 1}, {1, 3, 2}, {2, 3, 0}};
+  r = run_mesh("closed", mesh_text(tet, tet_faces));
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "closed surface"));
+  // A kite beside a tetrahedron: one boundary loop, V - E + F = 8 - 11 + 6 = 3.
+  std::vector<std::array<double, 2>> both = kKite;
+  for (auto p : tet) both.push_back({p[0] + 3, p[1]});
+  std::vector<std::array<int, 3>> both_faces = kKiteFaces;
+  for (auto t : tet_faces) both_faces.push_back({t[0] + 4, t[1] + 4, t[2] + 4});
+  r = run_mesh("euler", mesh_text(both, both_faces));
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "V - E + F = 8 - 11 + 6 != 1"));
+  // A kite beside a 7-vertex torus (faces {i, i+1, i+3}, {i, i+3, i+2} mod
+  // 7: V - E + F = 7 - 21 + 14 = 0): one loop and V - E + F = 1, so only
+  // the component count tells.
+  std::vector<std::array<double, 2>> torus = kKite;
+  std::vector<std::array<int, 3>> torus_faces = kKiteFaces;
+  for (int i = 0; i < 7; i++) torus.push_back({3.0 + std::cos(i), std::sin(i)});
+  for (int i = 0; i < 7; i++) {
+    torus_faces.push_back({4 + i, 4 + (i + 1) % 7, 4 + (i + 3) % 7});
+    torus_faces.push_back({4 + i, 4 + (i + 3) % 7, 4 + (i + 2) % 7});
+  }
+  r = run_mesh("torus", mesh_text(torus, torus_faces));
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "torus.mesh:14: the faces do not form a disk: 4 of 11 vertices connected"));
+}
+
+TEST_CASE("issue 13: a mesh file with an inverted face is refused at the face's line",
+          "[regress][issue13]") {
+  // d moved above a->b: face (b, a, d) turns clockwise (the topology is a
+  // valid disk).  Its record is line 8: header, "vertices 4", 4 vertices,
+  // "faces 2", face 0, face 1.
+  std::vector<std::array<double, 2>> folded = kKite;
+  folded[3] = {0.5, 0.3};
+  run_result r = run_mesh("inverted", mesh_text(folded, kKiteFaces));
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "inverted.mesh:9: face 1 (1 0 3) is clockwise: an inverted face"));
+  // Every face clockwise (the kite mirrored): refused at face 0, at load,
+  // not at step 1.
+  std::vector<std::array<double, 2>> mirrored = kKite;
+  for (auto &p : mirrored) p[1] = -p[1];
+  r = run_mesh("mirrored", mesh_text(mirrored, kKiteFaces));
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "mirrored.mesh:8: face 0 (0 1 2) is clockwise"));
+  // Collinear corners.
+  std::vector<std::array<double, 2>> flat = kKite;
+  flat[2] = {2, 0};
+  r = run_mesh("flat", mesh_text(flat, kKiteFaces));
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "flat.mesh:8: face 0 (0 1 2) is degenerate"));
+}
+
+TEST_CASE("issue 13: mesh files read numbers and lines by the rule of every tdv text file",
+          "[regress][issue13]") {
+  const std::string good = mesh_text(kKite, kKiteFaces);
+  // Hex floats are refused as in scene files.
+  std::string hex = good;
+  hex.replace(hex.find("\n1 1 0 1 0 0\n"), 13, "\n1 0x1p0 0 1 0 0\n");
+  run_result r = run_mesh("hex", hex);
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "hex.mesh:4: x '0x1p0' is not a finite decimal number"));
+  // CR LF line ends read as LF: the same file with "\r\n" gets as far
+  // (a kite has no cell to measure) and prints no raw CR.
+  std::string crlf;
+  for (char c : good) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  r = run_mesh("crlf", crlf);
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "measure: 0 cells"));
+  CHECK(r.err.find('\r') == std::string::npos);
+  // A NUL byte is named as one.
+  std::string nul = good;
+  nul[nul.find("vertices")] = '\0';
+  r = run_mesh("nul", nul);
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "nul.mesh:2: NUL byte in the line"));
+  // A folder given as the mesh file.
+  std::filesystem::create_directories(scratch("folder.mesh"));
+  r = tdv("run " + scene("folder_scene") + " --set initial.kind=file --set initial.file=" +
+              scratch("folder.mesh") + " --out " + scratch("folder_out"),
+          "folder");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, "folder.mesh: a folder, not a mesh file"));
 }

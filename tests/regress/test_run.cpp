@@ -352,7 +352,7 @@ TEST_CASE("the last good state written after a failed step is the state before t
   tdv_mesh *m = nullptr;
   tdv_fields *f = nullptr;
   tdv_mesh_io_faces faces{};
-  REQUIRE(tdv_mesh_io_read((out + "/final.mesh").c_str(), &m, &f, &faces, &err) == TDV_OK);
+  REQUIRE(tdv_mesh_io_read((out + "/final.mesh").c_str(), nullptr, &m, &f, &faces, &err) == TDV_OK);
   tdvt::mesh_ptr mp(m);
   tdvt::fields_ptr fp(f);
   const run_state written = state_of(m, f, faces.ring);

@@ -276,6 +276,37 @@ TEST_CASE("check rejects meshes alloc accepts but that are no disk", "[unit][mes
   }
 }
 
+TEST_CASE("a flip that leaves a failing mesh check is an internal error and not a refusal (issue 13)",
+          "[unit][mesh]") {
+  // Two kites, two components: tdv_mesh_alloc builds it (the mesh reader
+  // now refuses such files), its check fails before and after a flip.  In
+  // the build that checks the mesh after every flip (TDV_MESH_CHECK) the
+  // flip of a kite's diagonal is TDV_EINTERNAL naming the edge; without it
+  // the flip is done.  A T1 stage passes the error on instead of counting a
+  // refusal.
+  tdvt::tri_list t = tdvt::kite(ka, kb, kc, kd);
+  const size_t nv = t.xy.size() / 2;
+  for (size_t i = 0; i < 2 * nv; i++) t.xy.push_back(t.xy[i] + (i % 2 == 0 ? 5.0 : 0.0));
+  const size_t ntri = t.tri.size();
+  for (size_t i = 0; i < ntri; i++) t.tri.push_back(t.tri[i] + (tdv_idx)nv);
+  tdv_err err{};
+  mesh_ptr m = tdvt::build(t, &err);
+  REQUIRE(m);
+  tdv_geom g = tdvt::exact_geom();
+  tdv_idx e = TDV_NONE;
+  for (tdv_idx k = 0; k < m->ne && e == TDV_NONE; k++)
+    if (tdv_mesh_edge_interior(m.get(), k)) e = k;
+  REQUIRE(e != TDV_NONE);
+  const tdv_status st = tdv_mesh_flip(m.get(), e, &g, &err);
+#ifdef TDV_MESH_CHECK
+  CHECK(st == TDV_EINTERNAL);
+  CHECK(std::string(err.msg).find("mesh: the flip of edge " + std::to_string(e) +
+                                  " broke the mesh: mesh check: boundary loop") == 0);
+#else
+  CHECK(st == TDV_OK);
+#endif
+}
+
 namespace {
 // Vertex 0 at the centre of triangle 1 2 3: three faces, every interior
 // edge's kite has apices joined by a boundary edge.

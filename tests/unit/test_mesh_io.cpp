@@ -91,7 +91,7 @@ sample read(const std::string &path) {
   tdv_fields *f = nullptr;
   tdv_mesh_io_faces faces;
   tdv_err err{};
-  const tdv_status st = tdv_mesh_io_read(path.c_str(), &m, &f, &faces, &err);
+  const tdv_status st = tdv_mesh_io_read(path.c_str(), nullptr, &m, &f, &faces, &err);
   INFO(err.msg);
   REQUIRE(st == TDV_OK);
   sample s;
@@ -204,7 +204,7 @@ TEST_CASE("mesh file parse errors name file:line", "[unit][mesh_io]") {
     tdv_fields *f = reinterpret_cast<tdv_fields *>(1);
     tdv_err err{};
     tdv_mesh_io_faces faces;
-    CHECK(tdv_mesh_io_read(bad.path.c_str(), &m, &f, &faces, &err) == TDV_EPARSE);
+    CHECK(tdv_mesh_io_read(bad.path.c_str(), nullptr, &m, &f, &faces, &err) == TDV_EPARSE);
     CHECK(faces.cell_vertices == nullptr);
     CHECK(faces.ring == nullptr);
     CHECK(m == nullptr);
@@ -220,8 +220,8 @@ TEST_CASE("mesh file parse errors name file:line", "[unit][mesh_io]") {
     return ls;
   };
   SECTION("bad number") {
-    expect(with(vline + 4, "3 1.5x 0 0 0 0"), vline + 4, "x '1.5x' is not a finite number");
-    expect(with(vline + 4, "3 nan 0 0 0 0"), vline + 4, "not a finite number");
+    expect(with(vline + 4, "3 1.5x 0 0 0 0"), vline + 4, "x '1.5x' is not a finite decimal number");
+    expect(with(vline + 4, "3 nan 0 0 0 0"), vline + 4, "not a finite decimal number");
     expect(with(fline + 1, "0 0 1 2.5 0 0 0"), fline + 1, "vertex '2.5' is not an integer");
     expect(with(fline + 1, lines[fline].substr(0, lines[fline].size() - 1) + "2"), fline + 1,
            "ring '2' is not an integer in [0, 1]");
@@ -279,9 +279,9 @@ TEST_CASE("mesh file I/O errors", "[unit][mesh_io]") {
   tdv_err err{};
   tdv_mesh *m = nullptr;
   tdv_fields *f = nullptr;
-  CHECK(tdv_mesh_io_read("/nonexistent/final.mesh", &m, &f, nullptr, &err) == TDV_EIO);
+  CHECK(tdv_mesh_io_read("/nonexistent/final.mesh", nullptr, &m, &f, nullptr, &err) == TDV_EIO);
   CHECK(std::string(err.msg).find("/nonexistent/final.mesh") != std::string::npos);
-  CHECK(tdv_mesh_io_read(nullptr, &m, &f, nullptr, &err) == TDV_EINVAL);
+  CHECK(tdv_mesh_io_read(nullptr, nullptr, &m, &f, nullptr, &err) == TDV_EINVAL);
   CHECK(tdv_mesh_io_write_path("/nonexistent/dir/final.mesh", s.m.get(), s.f.get(),
                                s.cc.data(), nullptr, "r", &err) == TDV_EIO);
   temp_path p;

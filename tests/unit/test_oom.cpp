@@ -185,7 +185,7 @@ TEST_CASE("oom: reading and writing files, kites", "[unit][oom]") {
           tdv_mesh *m = nullptr;
           tdv_fields *f = nullptr;
           tdv_mesh_io_faces faces{};
-          const bool ok = tdv_mesh_io_read(path.c_str(), &m, &f, &faces, e) == TDV_OK;
+          const bool ok = tdv_mesh_io_read(path.c_str(), nullptr, &m, &f, &faces, e) == TDV_OK;
           tdv_mesh_free(m);
           tdv_fields_free(f);
           tdv_mesh_io_faces_free(&faces);

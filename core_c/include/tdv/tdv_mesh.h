@@ -106,7 +106,8 @@ tdv_status tdv_mesh_check(const tdv_mesh *m, const tdv_geom *geo,
  *  only next/prev/face; face_he[f0] = 2e, face_he[f1] = 2e+1.  vert_he of a
  *  and b is moved off e when it pointed at it (to the outer kite half-edge
  *  leaving that vertex).  Built with TDV_MESH_CHECK, the topology is checked
- *  after every flip.
+ *  after every flip, and a failed check is TDV_EINTERNAL naming the edge
+ *  (a bug, never a refusal; the mesh is left flipped).
  *  Refuses, leaving m untouched: boundary edge, edge id out of range or
  *  NULL geo (TDV_EINVAL); c and d already
  *  joined by an edge (TDV_ETOPO); kite not strictly convex, i.e.

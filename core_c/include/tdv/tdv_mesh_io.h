@@ -92,15 +92,21 @@ tdv_status tdv_mesh_io_write_path(const char *path, const tdv_mesh *m,
  *  (tdv_mesh_io_faces_free).  Strict: the first line must name
  *  version 2; '#' lines only before the first section; the sections in
  *  the order above with exactly the announced number of records and
- *  nothing after them; ids in order; every number in full and finite;
- *  the faces must form a disk (tdv_mesh_alloc); every half-edge of the
- *  rebuilt mesh given once by (orig, dest), with its face; cell flags
- *  matching the boundary; ring flags 0 or 1.  Errors: TDV_EINVAL (NULL), TDV_EIO (cannot
- *  open or read), TDV_EPARSE with the message "mesh_io <path>:<line>:
+ *  nothing after them; ids in order; every number a finite decimal
+ *  (tdv_ini_decimal: the scene reader's rule, no hex); lines end in LF or
+ *  CR LF and hold no NUL byte; the faces must form one disk (one
+ *  component, one boundary loop, V - E + F = 1, manifold: tdv_mesh_check);
+ *  with geo (may be NULL: topology only) every face strictly
+ *  counter-clockwise by geo->orient2d and, when geo->circumcenter is set,
+ *  with a representable circumcentre, each refused at its own line; every
+ *  half-edge of the rebuilt mesh given once by (orig, dest), with its
+ *  face; cell flags matching the boundary; ring flags 0 or 1.  Errors:
+ *  TDV_EINVAL (NULL), TDV_EIO (cannot open or read, or a folder, with the
+ *  system's error), TDV_EPARSE with the message "mesh_io <path>:<line>:
  *  what is wrong", TDV_ENOMEM.  On failure *m and *f are NULL and *faces
  *  holds NULL arrays.
  *  O(nv + ne log ne). */
-tdv_status tdv_mesh_io_read(const char *path, tdv_mesh **m, tdv_fields **f,
+tdv_status tdv_mesh_io_read(const char *path, const tdv_geom *geo, tdv_mesh **m, tdv_fields **f,
                             tdv_mesh_io_faces *faces, tdv_err *err);
 
 #endif /* TDV_MESH_IO_H */

@@ -92,6 +92,9 @@ static tdv_status reject(const origin *o, int key, tdv_status code,
   const tdv_ini_key *kk = &kite_keys[key];
   if (!o->path)
     return TDV_FAIL(err, code, "kite: %s: %s", kk->name, what);
+  if (o->lines[key] == 0) /* a tension left out: its default, derived from the corners */
+    return TDV_FAIL(err, TDV_EPARSE, "%s: [%s] %s (not given: the default from the corners): %s",
+                    o->path, kk->section, kk->name, what);
   return TDV_FAIL(err, TDV_EPARSE, "%s:%d: [%s] %s: %s", o->path,
                   o->lines[key], kk->section, kk->name, what);
 }
@@ -220,9 +223,16 @@ static tdv_status evaluate(tdv_mesh *m, tdv_fields *f, const tdv_geom *exact,
       (st = tdv_t1_decide(m, e, exact, 0.0, &r->flips, err)) != TDV_OK ||
       (st = tdv_t1_handover(m, f, e, &r->handover, err)) != TDV_OK)
     return st;
+  /* Quantities derived from finite input can still overflow (corners near
+   * 1e308): none travels as inf or nan. */
+  if (!isfinite(r->handover.T_total) || !isfinite(r->handover.T_active) ||
+      !isfinite(r->handover.T_passive))
+    return TDV_FAIL(err, TDV_ERANGE,
+                    "kite: the handover tensions of the new edge overflow (T %g, Ta %g, Tp %g)",
+                    r->handover.T_total, r->handover.T_active, r->handover.T_passive);
   r->interface_length = tdv_voronoi_interface_length(m, e);
   if (!isfinite(r->interface_length))
-    return TDV_FAIL(err, TDV_ERANGE, "kite: interface length not finite");
+    return TDV_FAIL(err, TDV_ERANGE, "kite: the interface length of ab overflows");
   /* After the flip edge e is cd, with half-edge 2e running d -> c inside
    * (d, c, a): its in-circle test is that of b against circle(d, c, a). */
   if ((st = tdv_mesh_flip(m, e, exact, err)) != TDV_OK ||

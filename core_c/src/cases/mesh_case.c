@@ -77,7 +77,7 @@ tdv_status tdv_case_load(const char *dir, tdv_case *c, tdv_err *err) {
   if (!dir || !c) return TDV_FAIL(err, TDV_EINVAL, "case: NULL folder or case");
   memset(c, 0, sizeof *c);
   if ((st = join(path, dir, "final.mesh", err)) != TDV_OK) return st;
-  if ((st = tdv_mesh_io_read(path, &c->mesh, &c->fields, NULL, err)) != TDV_OK) return st;
+  if ((st = tdv_mesh_io_read(path, NULL, &c->mesh, &c->fields, NULL, err)) != TDV_OK) return st;
   if ((st = join(path, dir, "case.ini", err)) != TDV_OK) {
     tdv_case_free(c);
     return st;

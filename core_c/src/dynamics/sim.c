@@ -209,7 +209,7 @@ static tdv_status build_initial(tdv_sim *s, tdv_err *err) {
   const tdv_scene *sc = &s->scene;
   if (sc->initial_kind == TDV_INITIAL_FILE) {
     tdv_mesh_io_faces faces;
-    tdv_status st = tdv_mesh_io_read(sc->file, &s->mesh, &s->fields, &faces, err);
+    tdv_status st = tdv_mesh_io_read(sc->file, s->geo, &s->mesh, &s->fields, &faces, err);
     s->ring = faces.ring;
     s->file_cells = faces.cell_vertices;
     faces.ring = NULL;

@@ -8,15 +8,19 @@
  * a record's line number is its section's line plus its id plus one, and
  * every message names path:line.
  */
+#define _POSIX_C_SOURCE 200809L /* fileno */
+
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "internal.h"
 #include "tdv/tdv_file.h"
+#include "tdv/tdv_ini.h"
 #include "tdv/tdv_mesh_io.h"
 #include "tdv/tdv_voronoi.h"
 
@@ -114,8 +118,10 @@ tdv_status tdv_mesh_io_write(FILE *fp, const tdv_mesh *m, const tdv_fields *f,
   } else {
     tdv_voronoi_cells(m, cc, NULL, cx, cy, NULL, NULL, is_cell);
     st = check_finite(m, f, cc, cx, cy, err);
+    errno = 0;
     if (st == TDV_OK && !write_body(fp, m, f, cc, ring, cx, cy, is_cell, revision))
-      st = TDV_FAIL(err, TDV_EIO, "mesh_io: write failed");
+      st = TDV_FAIL(err, TDV_EIO, "mesh_io: write failed: %s",
+                    errno ? strerror(errno) : "stream error");
   }
   free(cx);
   free(cy);
@@ -134,6 +140,11 @@ tdv_status tdv_mesh_io_write_path(const char *path, const tdv_mesh *m,
   if (st != TDV_OK) return st;
   st = tdv_mesh_io_write(af.fp, m, f, cc, ring, revision, err);
   if (st != TDV_OK) {
+    if (st == TDV_EIO && err) { /* name the file the writing was for */
+      char why[sizeof err->msg];
+      snprintf(why, sizeof why, "%s", err->msg);
+      snprintf(err->msg, sizeof err->msg, "%.120s: %.120s", path, why);
+    }
     tdv_file_atomic_discard(&af);
     return st;
   }
@@ -185,17 +196,26 @@ static void split(reader *r) {
 /* Read the next line into buf, split; *got = 0 at the end of the file. */
 static tdv_status next_line(reader *r, int *got) {
   size_t len;
+  const long before = ftell(r->fp);
+  long after;
   *got = 0;
+  errno = 0;
   if (!fgets(r->buf, sizeof r->buf, r->fp)) {
     if (ferror(r->fp))
-      return TDV_FAIL(r->err, TDV_EIO, "mesh_io %s: read failed", r->path);
+      return TDV_FAIL(r->err, TDV_EIO, "mesh_io %s: read failed: %s", r->path,
+                      strerror(errno));
     return TDV_OK;
   }
   ++r->line;
   len = strlen(r->buf);
-  if (len > 0 && r->buf[len - 1] == '\n') r->buf[len - 1] = '\0';
+  /* More bytes read than the string holds: a NUL byte (where ftell works). */
+  after = ftell(r->fp);
+  if (before >= 0 && after >= 0 && (size_t)(after - before) != len)
+    return perr(r, r->line, "NUL byte in the line (not a text file)");
+  if (len > 0 && r->buf[len - 1] == '\n') r->buf[--len] = '\0';
   else if (!feof(r->fp))
     return perr(r, r->line, "line longer than %d characters", MESH_IO_LINE - 1);
+  if (len > 0 && r->buf[len - 1] == '\r') r->buf[--len] = '\0'; /* a CR LF line end */
   split(r);
   *got = 1;
   return TDV_OK;
@@ -214,13 +234,12 @@ static tdv_status parse_idx(const reader *r, const char *tok, long lo, long hi,
   return TDV_OK;
 }
 
+/* A number by the rule of every tdv text file (tdv_ini_decimal: decimal,
+ * C locale, no hex, no inf or nan). */
 static tdv_status parse_num(const reader *r, const char *tok, const char *what,
                             double *out) {
-  char *end;
-  const double v = strtod(tok, &end);
-  if (end == tok || *end || !isfinite(v))
-    return perr(r, r->line, "%s '%s' is not a finite number", what, tok);
-  *out = v;
+  if (tdv_ini_decimal(tok, strlen(tok), out) != TDV_OK)
+    return perr(r, r->line, "%s '%.40s' is not a finite decimal number", what, tok);
   return TDV_OK;
 }
 
@@ -409,16 +428,92 @@ static tdv_status read_half_edges(reader *r, const tdv_mesh *m, tdv_fields *f) {
   return st;
 }
 
-/* The mesh of the faces into *out, with the cell flags checked against
- * it. */
-static tdv_status rebuild(reader *r, const mesh_text *t, tdv_mesh **out) {
+/* Vertices reached from vertex 0 along edges: nv for one component.  -1
+ * when the work array cannot be allocated. */
+static tdv_idx reached_from_0(const tdv_mesh *m, tdv_err *err) {
+  tdv_idx *stack = tdvi_calloc((size_t)m->nv, sizeof *stack, "mesh_io components", err);
+  unsigned char *seen = tdvi_calloc((size_t)m->nv, 1, "mesh_io components", err);
+  tdv_idx top = 0, count = 0;
+  if (!stack || !seen) {
+    free(stack);
+    free(seen);
+    return -1;
+  }
+  stack[top++] = 0;
+  seen[0] = 1;
+  while (top > 0) {
+    const tdv_idx v = stack[--top], h0 = m->vert_he[v];
+    tdv_idx h = h0;
+    count++;
+    do { /* the fan of v: every neighbour, the fans being whole (tdv_mesh_check) */
+      const tdv_idx w = tdv_mesh_he_dest(m, h);
+      if (!seen[w]) {
+        seen[w] = 1;
+        stack[top++] = w;
+      }
+      h = m->he_next[tdv_he_twin(h)];
+    } while (h != h0);
+  }
+  free(stack);
+  free(seen);
+  return count;
+}
+
+/* The faces must form one oriented disk: tdv_mesh_check's topology (one
+ * boundary loop, V - E + F = 1, manifold fans), one component (a disk
+ * beside a closed surface also has one loop and V - E + F = 1), and with
+ * geo every face strictly counter-clockwise, refused at its own line. */
+static tdv_status check_disk(reader *r, const mesh_text *t, const tdv_mesh *m,
+                             const tdv_geom *geo) {
+  tdv_err local = {TDV_OK, NULL, 0, ""};
+  tdv_idx f, reached;
+  if (tdv_mesh_check(m, NULL, &local) != TDV_OK)
+    return perr(r, t->fline, "the faces do not form a disk: %s", local.msg);
+  reached = reached_from_0(m, r->err);
+  if (reached < 0) return TDV_ENOMEM;
+  if (reached != m->nv)
+    return perr(r, t->fline,
+                "the faces do not form a disk: %d of %d vertices connected to vertex 0 "
+                "(more than one component)",
+                (int)reached, (int)m->nv);
+  for (f = 0; geo && f < t->nf; f++) {
+    const tdv_idx *v = t->tri + 3 * f;
+    const int o = geo->orient2d(t->xy + 2 * v[0], t->xy + 2 * v[1], t->xy + 2 * v[2]);
+    double cc[2];
+    if (o != 1)
+      return perr(r, t->fline + 1 + f, "face %d (%d %d %d) is %s", (int)f, (int)v[0],
+                  (int)v[1], (int)v[2],
+                  o < 0 ? "clockwise: an inverted face (faces run counter-clockwise)"
+                        : "degenerate: its corners are collinear");
+    /* A cell vertex the geometry cannot construct (a face so flat that its
+     * circumcentre overflows) would fail the first measurement, far from
+     * this line. */
+    if (geo->circumcenter &&
+        geo->circumcenter(t->xy + 2 * v[0], t->xy + 2 * v[1], t->xy + 2 * v[2], cc, &local) !=
+            TDV_OK)
+      return local.code == TDV_ENOMEM
+                 ? TDV_FAIL(r->err, TDV_ENOMEM, "%s", local.msg)
+                 : perr(r, t->fline + 1 + f, "face %d (%d %d %d): no cell vertex: %.120s",
+                        (int)f, (int)v[0], (int)v[1], (int)v[2], local.msg);
+  }
+  return TDV_OK;
+}
+
+/* The mesh of the faces into *out, checked to be an oriented disk, with
+ * the cell flags checked against it. */
+static tdv_status rebuild(reader *r, const mesh_text *t, const tdv_geom *geo, tdv_mesh **out) {
   tdv_err local;
   tdv_idx v;
+  tdv_status st;
   tdv_mesh *m = tdv_mesh_alloc(t->nv, t->xy, t->nf, t->tri, &local);
   if (!m)
     return local.code == TDV_ENOMEM
                ? TDV_FAIL(r->err, TDV_ENOMEM, "%s", local.msg)
                : perr(r, t->fline, "the faces do not form a disk: %s", local.msg);
+  if ((st = check_disk(r, t, m, geo)) != TDV_OK) {
+    tdv_mesh_free(m);
+    return st;
+  }
   for (v = 0; v < t->nv; ++v)
     if (t->cell[v] != !tdv_mesh_vertex_boundary(m, v)) {
       tdv_mesh_free(m);
@@ -437,7 +532,7 @@ void tdv_mesh_io_faces_free(tdv_mesh_io_faces *faces) {
   faces->ring = NULL;
 }
 
-tdv_status tdv_mesh_io_read(const char *path, tdv_mesh **m, tdv_fields **f,
+tdv_status tdv_mesh_io_read(const char *path, const tdv_geom *geo, tdv_mesh **m, tdv_fields **f,
                             tdv_mesh_io_faces *faces, tdv_err *err) {
   reader *r;
   mesh_text t = {0, 0, NULL, NULL, NULL, NULL, NULL, 0, 0};
@@ -458,12 +553,21 @@ tdv_status tdv_mesh_io_read(const char *path, tdv_mesh **m, tdv_fields **f,
     free(r);
     return st;
   }
+  {
+    struct stat sb;
+    if (fstat(fileno(r->fp), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+      st = TDV_FAIL(err, TDV_EIO, "mesh_io %s: a folder, not a mesh file", path);
+      fclose(r->fp);
+      free(r);
+      return st;
+    }
+  }
   r->size = fseek(r->fp, 0, SEEK_END) == 0 ? ftell(r->fp) : -1;
   if (r->size < 0 || fseek(r->fp, 0, SEEK_SET) != 0) r->size = LONG_MAX;
   st = header(r);
   if (st == TDV_OK) st = read_vertices(r, &t);
   if (st == TDV_OK) st = read_faces(r, &t);
-  if (st == TDV_OK) st = rebuild(r, &t, m);
+  if (st == TDV_OK) st = rebuild(r, &t, geo, m);
   if (st == TDV_OK && !(*f = tdv_fields_alloc(2 * (*m)->ne, err))) st = TDV_ENOMEM;
   if (st == TDV_OK) st = read_half_edges(r, *m, *f);
   if (st == TDV_OK) st = next_line(r, &got);

@@ -377,8 +377,17 @@ tdv_status tdv_mesh_flip(tdv_mesh *m, tdv_idx e, const tdv_geom *geo,
   set_face(m, f1, h1, p1, n0);
 #ifdef TDV_MESH_CHECK
   /* Topology only: the convexity test above already made both new faces
-   * counter-clockwise, and no other face changed. */
-  return tdv_mesh_check(m, NULL, err);
+   * counter-clockwise, and no other face changed.  A mesh that fails its
+   * check after a flip the tests above allowed is a bug (or an input that
+   * should have been refused at load), never a refusal: TDV_EINTERNAL,
+   * naming the edge. */
+  {
+    tdv_err local;
+    if (tdv_mesh_check(m, NULL, &local) != TDV_OK)
+      return TDV_FAIL(err, TDV_EINTERNAL, "mesh: the flip of edge %d broke the mesh: %.180s",
+                      (int)e, local.msg);
+    return TDV_OK;
+  }
 #else
   return TDV_OK;
 #endif
