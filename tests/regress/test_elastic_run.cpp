@@ -168,7 +168,7 @@ TEST_CASE("elastic: byte-identical reruns, the model's columns, a restart from f
   tdv_mesh *m = nullptr;
   tdv_fields *f = nullptr;
   tdv_mesh_io_faces faces{};
-  REQUIRE(tdv_mesh_io_read(sc.file, &m, &f, &faces, &err) == TDV_OK);
+  REQUIRE(tdv_mesh_io_read(sc.file, nullptr, &m, &f, &faces, &err) == TDV_OK);
   const tdv_idx nf = m->nf;
   const std::vector<double> file(faces.cell_vertices, faces.cell_vertices + 2 * nf);
   tdv_mesh_io_faces_free(&faces);
