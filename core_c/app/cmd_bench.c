@@ -13,7 +13,9 @@
  * speed/accuracy trade of a scene (default cases/default.ini;
  * bench_trade.c): DIR/trade.csv, trade_order.csv, trade.png, trade.md.
  * `--solvers` runs only the solver comparison (bench_solvers.c):
- * DIR/solvers.csv, which a full run also writes.
+ * DIR/solvers.csv, which a full run also writes; `--elastic` only the
+ * elastic model's steps (bench_steps.c): DIR/elastic.csv, which a full
+ * run also writes.
  */
 #include <stdio.h>
 #include <string.h>
@@ -30,12 +32,14 @@
 int tdv_cmd_bench(int argc, char **argv) {
   const char *out = "bench", *scene = NULL;
   tdv_err err = {0};
-  int i, quick = 0, allow_dirty = 0, trade = 0, solvers = 0, rc;
+  int i, quick = 0, allow_dirty = 0, trade = 0, solvers = 0, elastic = 0, rc;
   for (i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--quick")) {
       quick = 1;
     } else if (!strcmp(argv[i], "--solvers")) {
       solvers = 1;
+    } else if (!strcmp(argv[i], "--elastic")) {
+      elastic = 1;
     } else if (!strcmp(argv[i], "--trade")) {
       trade = 1;
     } else if (!strcmp(argv[i], "--scene") && i + 1 < argc) {
@@ -69,6 +73,12 @@ int tdv_cmd_bench(int argc, char **argv) {
     fprintf(stderr, "tdv bench: wrote %s/solvers.csv\n", out);
     return TDV_EXIT_OK;
   }
+  if (elastic) {
+    rc = tdv_bench_elastic(out, quick);
+    if (rc) return TDV_EXIT_FAILED;
+    fprintf(stderr, "tdv bench: wrote %s/elastic.csv\n", out);
+    return TDV_EXIT_OK;
+  }
   if (trade) {
     rc = tdv_bench_trade(out, scene, quick);
     if (rc) return rc == 2 ? TDV_EXIT_USAGE : TDV_EXIT_FAILED;
@@ -82,6 +92,7 @@ int tdv_cmd_bench(int argc, char **argv) {
     rc = tdv_bench_meanfield(out, quick);
   }
   if (!rc) rc = tdv_bench_steps(out, quick);
+  if (!rc) rc = tdv_bench_elastic(out, quick);
   if (!rc) {
     fprintf(stderr, "tdv bench: the flattening's solver against the libraries'\n");
     rc = tdv_bench_solvers(out, quick);

@@ -54,6 +54,8 @@ static const command commands[] = {
      "(default DIR bench)\n"
      "tdv bench --solvers [--quick] [--out DIR]                the flattening's solver against "
      "library solvers\n"
+     "tdv bench --elastic [--quick] [--out DIR]                the elastic model's steps "
+     "(elastic.csv)\n"
      "tdv bench --trade [--quick] [--scene FILE] [--out DIR]   the speed/accuracy trade of a "
      "scene (default cases/default.ini)\n"},
 };

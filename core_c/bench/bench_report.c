@@ -219,6 +219,9 @@ int tdv_bench_report(const char *dir, const char *revision) {
   if (plotted) fprintf(out, "\n![in-circle cost against degeneracy](degeneracy.png)\n");
   tdv_bench_md_table(out, dir, "steps.csv",
                      "Whole time steps (exact geometry unless mode says naive)");
+  tdv_bench_md_table(out, dir, "elastic.csv",
+                     "Whole time steps of the elastic model, [cells] model = elastic "
+                     "(cells_ms: the cell-shape solve)");
   tdv_bench_md_table(out, dir, "divergence.csv",
                      "Naive against exact geometry on the default scene");
   tdv_bench_md_table(out, dir, "solvers.csv",

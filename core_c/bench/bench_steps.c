@@ -38,8 +38,9 @@ static void on_stage(void *ctx, tdv_sim_stage st) {
   c->running = st == TDV_STAGE_DONE ? -1 : (int)st;
 }
 
-/* The default scene (cases/default.ini) at another size and geometry. */
-static tdv_scene bench_scene(int nx, int ny, tdv_predicates pred) {
+/* The default scene (cases/default.ini) at another size and geometry;
+   elastic: with [cells] model = elastic (its defaults). */
+static tdv_scene bench_scene(int nx, int ny, tdv_predicates pred, int elastic) {
   tdv_scene sc = tdv_scene_default();
   tdv_err err = {0};
   sc.seed = 1;
@@ -49,6 +50,8 @@ static tdv_scene bench_scene(int nx, int ny, tdv_predicates pred) {
   sc.pictures = 0;
   sc.predicates = pred;
   sc.path = "(bench)";
+  sc.has_cells = elastic;
+  sc.cells_model = elastic ? TDV_CELLS_ELASTIC : TDV_CELLS_VORONOI;
   tdv_scene_finish(&sc, &err);
   return sc;
 }
@@ -62,6 +65,8 @@ typedef struct run_stats {
   double seconds, measure_seconds;
   stage_clock clock;
   tdv_sim_row last;
+  long solver_iterations; /* elastic: the last solve's iterations, summed over rows */
+  long rows;
 } run_stats;
 
 static int bench_run(const tdv_scene *sc, long steps, tdv_idx **flips, tdv_idx *nflips,
@@ -96,6 +101,8 @@ static int bench_run(const tdv_scene *sc, long steps, tdv_idx **flips, tdv_idx *
       m0 = cpu_seconds();
       if (tdv_sim_measure(sim, &rs->last, &err) != TDV_OK) goto fail;
       rs->measure_seconds += cpu_seconds() - m0;
+      rs->solver_iterations += rs->last.elastic_iterations;
+      rs->rows++;
     }
   }
   rs->seconds = cpu_seconds() - t0;
@@ -146,7 +153,8 @@ static int naive_vs_exact(FILE *steps_csv, const char *outdir, int quick) {
   int i, rc = 0;
   long diverge;
   for (i = 0; i < 2; i++) {
-    tdv_scene sc = bench_scene(40, 26, i == 0 ? TDV_PREDICATES_EXACT : TDV_PREDICATES_NAIVE);
+    tdv_scene sc =
+        bench_scene(40, 26, i == 0 ? TDV_PREDICATES_EXACT : TDV_PREDICATES_NAIVE, 0);
     f[i] = calloc((size_t)steps, sizeof *f[i]);
     n[i] = calloc((size_t)steps, sizeof *n[i]);
     if (!f[i] || !n[i]) return 1;
@@ -191,7 +199,7 @@ int tdv_bench_steps(const char *outdir, int quick) {
              "t1_ms,gauge_ms,measure_ms,t1_total,final_q,final_N,final_elongation\n");
   for (i = 0; i < sizeof sizes / sizeof sizes[0] && !rc; i++) {
     long steps = quick ? sizes[i].quick_steps : sizes[i].steps;
-    tdv_scene sc = bench_scene(sizes[i].nx, sizes[i].ny, TDV_PREDICATES_EXACT);
+    tdv_scene sc = bench_scene(sizes[i].nx, sizes[i].ny, TDV_PREDICATES_EXACT, 0);
     run_stats rs;
     if (steps == 0) continue;
     fprintf(stderr, "tdv bench: steps at %dx%d lattice, %ld steps\n", sizes[i].nx, sizes[i].ny,
@@ -202,6 +210,49 @@ int tdv_bench_steps(const char *outdir, int quick) {
   if (!rc) {
     fprintf(stderr, "tdv bench: naive against exact geometry on the default scene\n");
     rc = naive_vs_exact(f, outdir, quick);
+  }
+  if (fclose(f) != 0) rc = 1;
+  return rc;
+}
+
+int tdv_bench_elastic(const char *outdir, int quick) {
+  /* About 10^3 and 10^4 cells; the elastic cell vertices are a solve per
+     step, so fewer steps than steps.csv. */
+  static const struct {
+    int nx, ny;
+    long steps, quick_steps;
+  } sizes[] = {{40, 26, 100, 10}, {125, 84, 10, 0}};
+  char path[1200];
+  FILE *f;
+  size_t i;
+  int rc = 0;
+  snprintf(path, sizeof path, "%s/elastic.csv", outdir);
+  f = fopen(path, "w");
+  if (!f) {
+    fprintf(stderr, "tdv bench: cannot write %s\n", path);
+    return 1;
+  }
+  fprintf(f, "mode,cells,steps,cell_steps_per_s,ms_per_step,tension_ms,flatten_ms,relax_ms,"
+             "cells_ms,t1_ms,gauge_ms,measure_ms,newton_iterations,t1_total,final_iso_strain\n");
+  for (i = 0; i < sizeof sizes / sizeof sizes[0] && !rc; i++) {
+    const long steps = quick ? sizes[i].quick_steps : sizes[i].steps;
+    const tdv_scene sc = bench_scene(sizes[i].nx, sizes[i].ny, TDV_PREDICATES_EXACT, 1);
+    run_stats r;
+    double ms;
+    if (steps == 0) continue;
+    fprintf(stderr, "tdv bench: elastic steps at %dx%d lattice, %ld steps\n", sizes[i].nx,
+            sizes[i].ny, steps);
+    if ((rc = bench_run(&sc, steps, NULL, NULL, &r)) != 0) break;
+    ms = 1e3 / (double)r.steps;
+    /* newton_iterations: the mean over the measured rows of the solve of
+       the row's step (one solve a step) */
+    fprintf(f, "elastic,%d,%ld,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.4g,%lld,%.17g\n",
+            r.cells, r.steps, (double)r.cells * (double)r.steps / r.seconds, r.seconds * ms,
+            r.clock.acc[TDV_STAGE_TENSION] * ms, r.clock.acc[TDV_STAGE_FLATTEN] * ms,
+            r.clock.acc[TDV_STAGE_RELAX] * ms, r.clock.acc[TDV_STAGE_CELLS] * ms,
+            r.clock.acc[TDV_STAGE_T1] * ms, r.clock.acc[TDV_STAGE_GAUGE] * ms,
+            r.measure_seconds * ms, r.rows ? (double)r.solver_iterations / (double)r.rows : 0.0,
+            (long long)r.last.t1_total, r.last.iso_strain);
   }
   if (fclose(f) != 0) rc = 1;
   return rc;

@@ -13,4 +13,11 @@
  *  after printing what failed. */
 int tdv_bench_steps(const char *outdir, int quick);
 
+/** Write outdir/elastic.csv: whole steps of the elastic model
+ *  ([cells] model = elastic, the default scene otherwise) at about 10^3
+ *  and 10^4 cells (quick: 10^3 only, 10 steps), cell-steps per second and
+ *  the ms of each stage (cells_ms: the cell-shape solve), the mean Newton
+ *  iterations of a solve, t1_total and the final iso_strain.  Returns 0,
+ *  or 1 after printing what failed. */
+int tdv_bench_elastic(const char *outdir, int quick);
 #endif /* TDV_BENCH_STEPS_H */
