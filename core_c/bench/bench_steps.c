@@ -179,24 +179,33 @@ static int naive_vs_exact(FILE *steps_csv, const char *outdir, int quick) {
   return fclose(d) != 0;
 }
 
+/* outdir/name opened for writing with its header line; NULL (said on
+   stderr) when it cannot be. */
+static FILE *open_table(const char *outdir, const char *name, const char *header) {
+  char path[1200];
+  FILE *f;
+  snprintf(path, sizeof path, "%s/%s", outdir, name);
+  if (!(f = fopen(path, "w"))) {
+    fprintf(stderr, "tdv bench: cannot write %s\n", path);
+    return NULL;
+  }
+  fprintf(f, "%s\n", header);
+  return f;
+}
+
 int tdv_bench_steps(const char *outdir, int quick) {
   /* Lattice sizes of about 10^3, 1.6 10^3, 10^4 and 10^5 cells. */
   static const struct {
     int nx, ny;
     long steps, quick_steps;
   } sizes[] = {{40, 26, 200, 40}, {50, 34, 200, 40}, {125, 84, 50, 10}, {400, 260, 10, 0}};
-  char path[1200];
-  FILE *f;
+  FILE *f = open_table(outdir, "steps.csv",
+                       "mode,cells,steps,cell_steps_per_s,ms_per_step,tension_ms,flatten_ms,"
+                       "relax_ms,t1_ms,gauge_ms,measure_ms,t1_total,final_q,final_N,"
+                       "final_elongation");
   size_t i;
   int rc = 0;
-  snprintf(path, sizeof path, "%s/steps.csv", outdir);
-  f = fopen(path, "w");
-  if (!f) {
-    fprintf(stderr, "tdv bench: cannot write %s\n", path);
-    return 1;
-  }
-  fprintf(f, "mode,cells,steps,cell_steps_per_s,ms_per_step,tension_ms,flatten_ms,relax_ms,"
-             "t1_ms,gauge_ms,measure_ms,t1_total,final_q,final_N,final_elongation\n");
+  if (!f) return 1;
   for (i = 0; i < sizeof sizes / sizeof sizes[0] && !rc; i++) {
     long steps = quick ? sizes[i].quick_steps : sizes[i].steps;
     tdv_scene sc = bench_scene(sizes[i].nx, sizes[i].ny, TDV_PREDICATES_EXACT, 0);
@@ -222,18 +231,13 @@ int tdv_bench_elastic(const char *outdir, int quick) {
     int nx, ny;
     long steps, quick_steps;
   } sizes[] = {{40, 26, 100, 10}, {125, 84, 10, 0}};
-  char path[1200];
-  FILE *f;
+  FILE *f = open_table(outdir, "elastic.csv",
+                       "mode,cells,steps,cell_steps_per_s,ms_per_step,tension_ms,flatten_ms,"
+                       "relax_ms,cells_ms,t1_ms,gauge_ms,measure_ms,newton_iterations,t1_total,"
+                       "final_iso_strain");
   size_t i;
   int rc = 0;
-  snprintf(path, sizeof path, "%s/elastic.csv", outdir);
-  f = fopen(path, "w");
-  if (!f) {
-    fprintf(stderr, "tdv bench: cannot write %s\n", path);
-    return 1;
-  }
-  fprintf(f, "mode,cells,steps,cell_steps_per_s,ms_per_step,tension_ms,flatten_ms,relax_ms,"
-             "cells_ms,t1_ms,gauge_ms,measure_ms,newton_iterations,t1_total,final_iso_strain\n");
+  if (!f) return 1;
   for (i = 0; i < sizeof sizes / sizeof sizes[0] && !rc; i++) {
     const long steps = quick ? sizes[i].quick_steps : sizes[i].steps;
     const tdv_scene sc = bench_scene(sizes[i].nx, sizes[i].ny, TDV_PREDICATES_EXACT, 1);

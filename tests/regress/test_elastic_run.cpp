@@ -143,7 +143,7 @@ TEST_CASE("elastic: byte-identical reruns, the model's columns, a restart from f
   REQUIRE(s.names.size() > tail.size());
   for (size_t i = 0; i < tail.size(); i++) CHECK(s.names[s.names.size() - tail.size() + i] == tail[i]);
   for (size_t r = 0; r < s.rows.size(); r++) {
-    CHECK(s.at(r, "elastic_residual") <= 1e-6); // [cells] tol
+    CHECK(s.at(r, "elastic_residual") <= 1e-4); // [cells] tol, or 100 tol when stationary
     CHECK(s.at(r, "elastic_iterations") >= 1);
     CHECK(s.at(r, "elastic_energy") > 0);
   }

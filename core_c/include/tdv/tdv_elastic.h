@@ -88,7 +88,7 @@ tdv_status tdv_elastic_opts_check(const tdv_elastic_opts *o, tdv_err *err);
 /** What the last solve did. */
 typedef struct tdv_elastic_report {
   double energy;   /* E at the solution (means, above) */
-  double residual; /* largest cell-vertex move of the last accepted step */
+  double residual; /* largest cell-vertex move of the last step */
   int iterations;  /* damped Newton iterations (rejected steps included) */
 } tdv_elastic_report;
 
@@ -154,7 +154,9 @@ tdv_status tdv_elastic_hessian_apply(tdv_elastic_ws *ws, const tdv_elastic_probl
  *  lowers the energy is taken and d divided by 10 (not below 1e-11), one
  *  that does not is refused and d multiplied by 10.
  *  Converged when a step moves no vertex more than opt->tol (it is taken
- *  when it lowers the energy).  Errors: those of tdv_elastic_energy; TDV_ENOCONV after
+ *  when it lowers the energy), or when one moving none more than
+ *  100 opt->tol changes the energy by at most 1e-13 relative (stationary
+ *  to round-off).  Errors: those of tdv_elastic_energy; TDV_ENOCONV after
  *  opt->max_iter iterations (r then holds the last accepted iterate) or
  *  when d exceeds 1e8 without a decrease; the codes of geo->lsq_solve
  *  and geo->circumcenter.  rep may be NULL.  Cost per iteration: one

@@ -26,6 +26,13 @@
 #define LM_DAMPING_MIN 1e-11
 #define LM_DAMPING_MAX 1e8
 
+/* The energy is stationary to round-off when a step changes it by at most
+   LM_FLAT relative (a few hundred ulps of a sum of some 10^4 terms) and
+   moves no vertex more than LM_FLAT_STEPS x tol: near a soft mode the
+   step can stay just above tol while the energy no longer changes. */
+#define LM_FLAT 1e-13
+#define LM_FLAT_STEPS 100
+
 tdv_elastic_opts tdv_elastic_opts_default(void) {
   tdv_elastic_opts o;
   o.mu = 1.0;
@@ -474,6 +481,7 @@ static tdv_status fixed_faces(const tdv_elastic_ws *ws, const tdv_mesh *m, const
 tdv_status tdv_elastic_solve(tdv_elastic_ws *ws, const tdv_elastic_problem *p, const tdv_geom *geo,
                              double *r, tdv_elastic_report *rep, tdv_err *err) {
   double F = 0.0, damping = LM_DAMPING_START, step = INFINITY, stiff = 0.0;
+  int flat = 0; /* stationary to round-off */
   int it = 0;
   tdv_status st;
   if (!geo || !geo->lsq_solve || !geo->circumcenter || !r)
@@ -481,7 +489,7 @@ tdv_status tdv_elastic_solve(tdv_elastic_ws *ws, const tdv_elastic_problem *p, c
   st = setup(ws, p, err);
   if (st == TDV_OK) st = fixed_faces(ws, p->m, geo, r, err);
   if (st == TDV_OK) st = assemble(ws, p, r, 1, &F, err);
-  while (st == TDV_OK && step > p->opt->tol) {
+  while (st == TDV_OK && step > p->opt->tol && !flat) {
     double Ft;
     const int32_t n = 2 * ws->nunknown;
     if (it == p->opt->max_iter)
@@ -504,16 +512,21 @@ tdv_status tdv_elastic_solve(tdv_elastic_ws *ws, const tdv_elastic_problem *p, c
     tdvi_elastic_add_step(ws, p->m, ws->dx, ws->trial);
     /* The trial's residuals overwrite those at r: r's are rebuilt when
        the iteration goes on from r. */
+    Ft = INFINITY;
     if (assemble(ws, p, ws->trial, 0, &Ft, NULL) == TDV_OK && Ft <= F) {
+      /* Stationary to round-off: a short step that changes the energy
+         by no more than its rounding has nothing left to gain. */
+      if (F - Ft <= LM_FLAT * F && step <= LM_FLAT_STEPS * p->opt->tol) flat = 1;
       memcpy(r, ws->trial, 2 * (size_t)p->m->nf * sizeof *r);
       F = Ft;
       damping = fmax(damping / 10, LM_DAMPING_MIN);
     } else if (step > p->opt->tol) {
+      if (Ft - F <= LM_FLAT * F && step <= LM_FLAT_STEPS * p->opt->tol) flat = 1;
       damping *= 10;
     }
     /* A step within tol ends the solve whether or not it lowered the
-       energy: at the minimum a Gauss-Newton step is round-off. */
-    if (step > p->opt->tol) st = assemble(ws, p, r, 1, &F, err);
+       energy: at the minimum a Newton step is round-off. */
+    if (step > p->opt->tol && !flat) st = assemble(ws, p, r, 1, &F, err);
   }
   if (st != TDV_OK) return st;
   if (rep) {
