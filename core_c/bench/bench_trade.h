@@ -18,7 +18,7 @@
  *  - trade_order.csv, one row per quantity: the order p and coefficient C
  *    of err(dt) = C (dt^p - dt_ref^p) fitted on the dt sweep, the error at
  *    the scene's dt and the relative spread between seeds at that dt;
- *  - trade.png: err_aspect_ratio against cpu_s, log-log, one marker per
+ *  - trade.png: log10 err_aspect_ratio against log10 cpu_s, one marker per
  *    distinct setting, the Pareto front drawn;
  *  - trade.md: the tables, the cheapest settings within 1 % and 0.1 % in
  *    aspect_ratio, what the scene's own setting costs and buys.
@@ -43,9 +43,10 @@ int tdv_bench_trade_fit(int n, const double *h, const double *err, double h_ref,
  *  error, then lower index), into front[n]; returns their count. */
 int tdv_bench_trade_pareto(int n, const double *cost, const double *err, int *front);
 
-/** Draw trade.png at path: err against cost, log-log, one marker per
- *  point coloured by group[i] (names[ngroups] in the legend), the Pareto
- *  front as a line; points with err <= 0 are left out (said on the plot).
+/** Draw trade.png at path (tdv_plot.h): log10 err against log10 cost, one
+ *  marker per point coloured by group[i] (names[ngroups] in the legend;
+ *  group TRADE_GROUP_SCENE drawn last, on top), the Pareto front as a line;
+ *  points with err or cost <= 0 are left out (their count in the title).
  *  Returns 0, or 1 after printing what failed. */
 int tdv_bench_trade_plot(const char *path, int n, const double *cost, const double *err,
                          const int *group, const char *const *names, int ngroups);

@@ -1,20 +1,20 @@
 /*
  * bench_trade_report.c -- what `tdv bench --trade` makes of its runs: the
  * fit of the convergence order in dt, the Pareto front of error against
- * cost, trade.png (cairo) and trade.md (the tables and what they say: the
+ * cost, trade.png and trade.md (the tables and what they say: the
  * cheapest settings within 1 % and 0.1 % in aspect_ratio, and what the
- * scene's own setting costs and buys).
+ * scene's own setting costs and buys).  The plot is a tdv_plot (its stroke
+ * font loads no system font) of log10 cost and log10 error.
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include <cairo.h>
-
 #include "bench_report.h"
 #include "bench_trade.h"
 #include "bench_trade_internal.h"
+#include "tdv/tdv_plot.h"
 #include "tdv/tdv_version.h"
 
 int tdv_bench_trade_fit(int n, const double *h, const double *err, double h_ref, double *p,
@@ -71,123 +71,58 @@ int tdv_bench_trade_pareto(int n, const double *cost, const double *err, int *fr
 
 /* ---- trade.png ---- */
 
-typedef struct log_axes {
-  double x0, x1, y0, y1; /* decades: log10 of the ends */
-  double L, T, W, H;     /* the plot box in pixels */
-} log_axes;
-
-static double ax_x(const log_axes *a, double v) {
-  return a->L + a->W * (log10(v) - a->x0) / (a->x1 - a->x0);
-}
-static double ax_y(const log_axes *a, double v) {
-  return a->T + a->H * (1 - (log10(v) - a->y0) / (a->y1 - a->y0));
-}
-
-static void text_at(cairo_t *cr, double x, double y, const char *s) {
-  cairo_move_to(cr, x, y);
-  cairo_show_text(cr, s);
-}
-
-static void draw_frame(cairo_t *cr, const log_axes *a) {
-  int d;
-  char lab[32];
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_set_line_width(cr, 1);
-  cairo_rectangle(cr, a->L, a->T, a->W, a->H);
-  cairo_stroke(cr);
-  for (d = (int)a->x0; d <= (int)a->x1; d++) {
-    snprintf(lab, sizeof lab, "%g", pow(10, d));
-    text_at(cr, ax_x(a, pow(10, d)) - 10, a->T + a->H + 20, lab);
-  }
-  for (d = (int)a->y0; d <= (int)a->y1; d++) {
-    snprintf(lab, sizeof lab, "%g", pow(10, d));
-    text_at(cr, 8, ax_y(a, pow(10, d)) + 5, lab);
-  }
-  text_at(cr, a->L + a->W / 2 - 90, a->T + a->H + 45, "CPU time of the run, s");
-  text_at(cr, a->L, a->T - 28, "largest relative error of aspect_ratio against the finest run");
+/* log10 of the points of group g (all groups: g < 0) with err and cost > 0
+   into x, y; their count. */
+static int log_points(int n, const double *cost, const double *err, const int *group, int g,
+                      double *x, double *y) {
+  int i, m = 0;
+  for (i = 0; i < n; i++)
+    if (err[i] > 0 && cost[i] > 0 && (g < 0 || group[i] == g)) {
+      x[m] = log10(cost[i]);
+      y[m++] = log10(err[i]);
+    }
+  return m;
 }
 
 int tdv_bench_trade_plot(const char *path, int n, const double *cost, const double *err,
                          const int *group, const char *const *names, int ngroups) {
-  static const double colours[][3] = {{0, 0, 0},          {0.85, 0.37, 0.01}, {0.12, 0.47, 0.71},
-                                      {0.2, 0.6, 0.2},    {0.58, 0.4, 0.74},  {0.55, 0.34, 0.29},
-                                      {0.89, 0.47, 0.76}, {0.5, 0.5, 0.5}};
-  const int ncol = (int)(sizeof colours / sizeof colours[0]);
-  log_axes a = {INFINITY, -INFINITY, INFINITY, -INFINITY, 90, 70, 620, 460};
-  int i, nf, omitted = 0, *front = malloc((size_t)(n > 0 ? n : 1) * sizeof *front);
-  cairo_surface_t *surf;
-  cairo_t *cr;
-  int ok;
-  if (!front) return 1;
-  for (i = 0; i < n; i++) {
-    if (!(err[i] > 0) || !(cost[i] > 0)) {
-      omitted++;
-      continue;
-    }
-    a.x0 = fmin(a.x0, log10(cost[i]));
-    a.x1 = fmax(a.x1, log10(cost[i]));
-    a.y0 = fmin(a.y0, log10(err[i]));
-    a.y1 = fmax(a.y1, log10(err[i]));
-  }
-  if (!(a.x1 >= a.x0)) a.x0 = a.x1 = a.y0 = a.y1 = 0; /* nothing to draw: an empty frame */
-  a.x0 = floor(a.x0);
-  a.x1 = fmax(ceil(a.x1), a.x0 + 1);
-  a.y0 = floor(a.y0);
-  a.y1 = fmax(ceil(a.y1), a.y0 + 1);
-  surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 960, 600);
-  cr = cairo_create(surf);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, 14);
-  draw_frame(cr, &a);
+  const size_t cap = (size_t)(n > 0 ? n : 1);
+  double *x = malloc(cap * sizeof *x), *y = malloc(cap * sizeof *y);
+  int *front = malloc(cap * sizeof *front);
+  int i, g, nf, m, omitted, rc = 1;
+  char xlabel[96];
+  tdv_err e = {0};
+  tdv_plot *p = NULL;
+  if (!x || !y || !front) goto done;
+  omitted = n - log_points(n, cost, err, group, -1, x, y);
+  snprintf(xlabel, sizeof xlabel, "log10 CPU s (%d of error 0 left out)", omitted);
+  if (!(p = tdv_plot_alloc(1, 1, "aspect_ratio error against cost", &e))) goto done;
+  if (tdv_plot_labels(p, 0, xlabel, "log10 error of aspect_ratio", NULL, &e) != TDV_OK)
+    goto done;
   nf = tdv_bench_trade_pareto(n, cost, err, front);
-  cairo_set_line_width(cr, 1.5);
   for (i = 0; i < nf; i++) {
-    double x = ax_x(&a, cost[front[i]]), y = ax_y(&a, err[front[i]]);
-    if (i == 0)
-      cairo_move_to(cr, x, y);
-    else
-      cairo_line_to(cr, x, y);
+    x[i] = log10(cost[front[i]]);
+    y[i] = log10(err[front[i]]);
   }
-  cairo_stroke(cr);
-  for (i = 0; i < n; i++) {
-    const double *c = colours[group[i] % ncol];
-    if (!(err[i] > 0) || !(cost[i] > 0)) continue;
-    cairo_set_source_rgb(cr, c[0], c[1], c[2]);
-    cairo_arc(cr, ax_x(&a, cost[i]), ax_y(&a, err[i]), 5, 0, 6.283185307179586);
-    cairo_fill(cr);
-  }
-  /* the scene's own setting on top, as a ring: others may share its point */
-  cairo_set_line_width(cr, 2.5);
-  for (i = 0; i < n; i++)
-    if (group[i] == TRADE_GROUP_SCENE && err[i] > 0 && cost[i] > 0) {
-      const double *c = colours[TRADE_GROUP_SCENE];
-      cairo_set_source_rgb(cr, c[0], c[1], c[2]);
-      cairo_new_sub_path(cr);
-      cairo_arc(cr, ax_x(&a, cost[i]), ax_y(&a, err[i]), 9, 0, 6.283185307179586);
-      cairo_stroke(cr);
-    }
+  if (tdv_plot_add(p, 0, TDV_PLOT_LINE, 0, "Pareto front", x, y, NULL, nf, &e) != TDV_OK)
+    goto done;
+  /* one series a group, the scene's own setting last (on top: other
+     settings may share its point) */
   for (i = 0; i < ngroups; i++) {
-    const double *c = colours[i % ncol];
-    cairo_set_source_rgb(cr, c[0], c[1], c[2]);
-    cairo_arc(cr, a.L + a.W + 30, a.T + 20 + 24 * i, 5, 0, 6.283185307179586);
-    cairo_fill(cr);
-    text_at(cr, a.L + a.W + 42, a.T + 25 + 24 * i, names[i]);
+    g = i == ngroups - 1 ? TRADE_GROUP_SCENE : i + (i >= TRADE_GROUP_SCENE);
+    m = log_points(n, cost, err, group, g, x, y);
+    if (m > 0 && tdv_plot_add(p, 0, TDV_PLOT_POINTS, g + 1, names[g], x, y, NULL, m, &e) !=
+                     TDV_OK)
+      goto done;
   }
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  text_at(cr, a.L + a.W + 20, a.T + 30 + 24 * ngroups, "line: Pareto front");
-  if (omitted) {
-    char lab[64];
-    snprintf(lab, sizeof lab, "%d run(s) of error 0 not drawn", omitted);
-    text_at(cr, a.L + a.W + 20, a.T + 54 + 24 * ngroups, lab);
-  }
-  cairo_destroy(cr);
-  ok = cairo_surface_write_to_png(surf, path) == CAIRO_STATUS_SUCCESS;
-  cairo_surface_destroy(surf);
+  rc = tdv_plot_write_png(p, path, &e) != TDV_OK;
+done:
+  if (rc) fprintf(stderr, "tdv bench: %s\n", e.msg[0] ? e.msg : "trade.png: out of memory");
+  tdv_plot_free(p);
+  free(x);
+  free(y);
   free(front);
-  if (!ok) fprintf(stderr, "tdv bench: cannot write %s\n", path);
-  return !ok;
+  return rc;
 }
 
 /* ---- trade.md ---- */
@@ -279,7 +214,7 @@ static int write_md(const trade_state *st, const char *outdir) {
 
 int tdv_bench_trade_report(const trade_state *st, const char *outdir) {
   static const char *const names[TRADE_NGROUPS_PLOTTED] = {
-      "reference (finest)", "the scene's setting", "run.dt", "flatten.gtol",
+      "reference (finest)", "scene setting", "run.dt", "flatten.gtol",
       "geometry",           "flatten.relax",       "grid"};
   double cost[TRADE_MAX_RUNS], err[TRADE_MAX_RUNS];
   int group[TRADE_MAX_RUNS], i, n = 0;
