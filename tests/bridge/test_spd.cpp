@@ -671,7 +671,8 @@ TEST_CASE("spd_lib: ICCG, LDLT and CHOLMOD solve the network, analysing each pat
     tdvcg_spd_lib_free(h);
   }
   tdvcg_error err{};
-  CHECK(tdvcg_spd_lib_alloc(static_cast<tdvcg_spd_lib_method>(7), &err) == nullptr);
+  // 3 lies within the enumeration's range of values (two bits) but is no method
+  CHECK(tdvcg_spd_lib_alloc(static_cast<tdvcg_spd_lib_method>(3), &err) == nullptr);
   CHECK(err.code == TDVCG_EINVAL);
   tdvcg_spd_lib_free(nullptr);
   CHECK(tdvcg_spd_lib_analyses(nullptr) == 0);
