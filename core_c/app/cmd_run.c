@@ -92,8 +92,10 @@ static void write_status(const run_files *rf, const char *fmt, ...) {
   vfprintf(af.fp, fmt, ap);
   va_end(ap);
   fputc('\n', af.fp);
-  if (tdv_file_atomic_commit(&af, NULL) != TDV_OK)
-    fprintf(stderr, "tdv run: cannot write %s\n", path);
+  {
+    tdv_err werr = {TDV_OK, NULL, 0, ""};
+    if (tdv_file_atomic_commit(&af, &werr) != TDV_OK) fprintf(stderr, "tdv run: %s\n", werr.msg);
+  }
 }
 
 /* The cell tiling coloured by the q of the faces at the last measurement. */
@@ -160,7 +162,8 @@ static void make_movie(const run_files *rf) {
 
 static tdv_status flushed(FILE *f, const char *name, tdv_err *err) {
   if (fflush(f) != 0 || ferror(f)) {
-    snprintf(err->msg, sizeof err->msg, "cannot write %s: %s", name, strerror(errno));
+    snprintf(err->msg, sizeof err->msg, "cannot write %s: %s", name,
+             errno ? strerror(errno) : "stream error");
     return TDV_EIO;
   }
   return TDV_OK;
@@ -181,7 +184,8 @@ static tdv_status write_events(const tdv_sim *sim, run_files *rf, tdv_err *err) 
     size_t len = tdv_events_format(&ev[i], line, sizeof line);
     tdv_status s;
     if (len == 0 || fwrite(line, 1, len, rf->events) != len) {
-      snprintf(err->msg, sizeof err->msg, "cannot write events.csv");
+      snprintf(err->msg, sizeof err->msg, "cannot write %.200s/events.csv: %s", rf->dir,
+               len == 0 ? "row too long" : strerror(errno));
       return TDV_EIO;
     }
     if ((s = flushed(rf->events, "events.csv", err)) != TDV_OK) return s;
@@ -391,11 +395,13 @@ static tdv_status run(const tdv_scene *sc, run_files *rf, tdv_sim *sim, int resu
     remove(path);
   }
   if (rf->events && fclose(rf->events) != 0 && s == TDV_OK) {
-    snprintf(err->msg, sizeof err->msg, "cannot write %.200s/events.csv", rf->dir);
+    snprintf(err->msg, sizeof err->msg, "cannot write %.200s/events.csv: %s", rf->dir,
+             strerror(errno));
     s = TDV_EIO;
   }
   if (rf->series && fclose(rf->series) != 0 && s == TDV_OK) {
-    snprintf(err->msg, sizeof err->msg, "cannot write %.200s/series.csv", rf->dir);
+    snprintf(err->msg, sizeof err->msg, "cannot write %.200s/series.csv: %s", rf->dir,
+             strerror(errno));
     s = TDV_EIO;
   }
   tdv_sim_free(sim);

@@ -445,3 +445,47 @@ TEST_CASE("issue 13: mesh files read numbers and lines by the rule of every tdv 
   CHECK(r.status == 2);
   CHECK(has(r.err, "folder.mesh: a folder, not a mesh file"));
 }
+
+TEST_CASE("issue 13: kites whose values overflow only in derived quantities name the file and print no nan",
+          "[regress][issue13]") {
+  // ab left out: its default tension is the length |b - a| = 2e308, which
+  // overflows; the message names the key as not given (no line 0).
+  const std::string wide = write_file("wide_kite.ini", "[kite]\na = -1e308 0\nb = 1e308 0\n"
+                                                       "c = 0 1\nd = 0 -1\n");
+  run_result r = tdv("kite " + wide, "wide_kite");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, wide + ": [tension] ab (not given: the default from the corners): not finite"));
+  CHECK(!has(r.err, ":0:"));
+  // Finite tensions whose active parts sum past DBL_MAX in the handover.
+  const std::string big = write_file(
+      "big_kite.ini", "[kite]\na = 0 0\nb = 1 0\nc = 0.5 0.8\nd = 0.5 -0.7\n[tension]\n"
+                      "bc = 1.7e308 0\nca = 1.7e308 0\nad = 1.7e308 0\ndb = 1.7e308 0\n");
+  r = tdv("kite " + big, "big_kite");
+  CHECK(r.status == 2);
+  CHECK(has(r.err, big + ": t1: handover of edge"));
+  CHECK(has(r.err, "overflows: the active tensions of the kite's edges"));
+  CHECK(!has(r.err, "nan"));
+}
+
+TEST_CASE("issue 13: a write error names the path and the system error and leaves no temporary file",
+          "[regress][issue13]") {
+  // final.mesh is a folder holding a file: the rename of the finished
+  // temporary over it fails (EISDIR); the old folder stays, no
+  // final.mesh.tmp<pid> is left behind.
+  const std::string out = scratch("wfail_out");
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(out + "/final.mesh");
+  std::ofstream(out + "/final.mesh/keep") << "x\n";
+  const run_result r = tdv("run " + scene("wfail") + " --out " + out, "wfail");
+  CHECK(r.status == 1);
+  CHECK(has(r.err, out + "/final.mesh: cannot write: Is a directory"));
+  CHECK(slurp(out + "/final.mesh/keep") == "x\n");
+  for (const auto &e : std::filesystem::directory_iterator(out))
+    CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
+  // A folder given as a scene file.
+  const std::string dir = scratch("scene_dir.ini");
+  std::filesystem::create_directories(dir);
+  const run_result c = tdv("check " + dir, "scene_dir");
+  CHECK(c.status == 2);
+  CHECK(has(c.err, dir + ": cannot read: Is a directory"));
+}

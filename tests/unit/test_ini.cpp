@@ -449,7 +449,7 @@ TEST_CASE("ini: files", "[unit]") {
   REQUIRE(tdv_ini_load_file("/nonexistent/scene.ini", &schema, &s, nullptr, &e) == TDV_EIO);
   CHECK_THAT(std::string(e.msg), Contains("/nonexistent/scene.ini: cannot open"));
   REQUIRE(tdv_ini_load_file("/", &schema, &s, nullptr, &e) == TDV_EIO);
-  CHECK(std::string(e.msg) == "/: read error");
+  CHECK(std::string(e.msg) == "/: cannot read: Is a directory");
 }
 
 TEST_CASE("ini: bad arguments and schemas are TDV_EINVAL", "[unit]") {

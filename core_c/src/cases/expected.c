@@ -4,6 +4,7 @@
  */
 #include <math.h>
 #include <stdlib.h>
+#include <errno.h>
 #include <string.h>
 
 #include "expected.h"
@@ -43,7 +44,7 @@ tdv_status tdvi_expected_next(tdvi_expected *x, char *tok[TDVI_EXPECTED_MAX_TOKE
     if (*ntok > 0) return TDV_OK;
   }
   *ntok = 0;
-  if (ferror(x->in)) return TDV_FAIL(err, TDV_EIO, "%s: read error", x->path);
+  if (ferror(x->in)) return TDV_FAIL(err, TDV_EIO, "%s: read error: %s", x->path, strerror(errno));
   return TDV_OK;
 }
 

@@ -223,13 +223,6 @@ static tdv_status evaluate(tdv_mesh *m, tdv_fields *f, const tdv_geom *exact,
       (st = tdv_t1_decide(m, e, exact, 0.0, &r->flips, err)) != TDV_OK ||
       (st = tdv_t1_handover(m, f, e, &r->handover, err)) != TDV_OK)
     return st;
-  /* Quantities derived from finite input can still overflow (corners near
-   * 1e308): none travels as inf or nan. */
-  if (!isfinite(r->handover.T_total) || !isfinite(r->handover.T_active) ||
-      !isfinite(r->handover.T_passive))
-    return TDV_FAIL(err, TDV_ERANGE,
-                    "kite: the handover tensions of the new edge overflow (T %g, Ta %g, Tp %g)",
-                    r->handover.T_total, r->handover.T_active, r->handover.T_passive);
   r->interface_length = tdv_voronoi_interface_length(m, e);
   if (!isfinite(r->interface_length))
     return TDV_FAIL(err, TDV_ERANGE, "kite: the interface length of ab overflows");

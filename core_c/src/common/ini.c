@@ -568,12 +568,13 @@ tdv_status tdv_ini_load_file(const char *path, const tdv_ini_schema *schema,
     free(buf);
     return s;
   }
+  errno = 0;
   n = fread(buf, 1, MAX_FILE_BYTES + 1, f);
-  read_error = ferror(f);
+  read_error = ferror(f) ? (errno ? errno : EIO) : 0;
   fclose(f);
   nul = memchr(buf, '\0', n);
-  if (read_error) {
-    s = TDV_FAIL(err, TDV_EIO, "%s: read error", path);
+  if (read_error) { /* EISDIR: a folder given as the file */
+    s = TDV_FAIL(err, TDV_EIO, "%s: cannot read: %s", path, strerror(read_error));
   } else if (n > MAX_FILE_BYTES) {
     s = TDV_FAIL(err, TDV_EPARSE, "%s: larger than %zu bytes", path, MAX_FILE_BYTES);
   } else if (nul) {
@@ -681,7 +682,7 @@ static tdv_status put_line(FILE *out, const char *head, const char *doc, tdv_err
   int rc;
   if (ndoc > room) ndoc = room;
   rc = ndoc > 0 ? fprintf(out, "%s  ; %.*s\n", head, ndoc, doc) : fprintf(out, "%s\n", head);
-  return rc < 0 ? TDV_FAIL(err, TDV_EIO, "ini: write failed") : TDV_OK;
+  return rc < 0 ? TDV_FAIL(err, TDV_EIO, "ini: write failed: %s", strerror(errno)) : TDV_OK;
 }
 
 /* One "key = value  ; doc" line; the text is parsed back first, so a value
@@ -718,7 +719,7 @@ tdv_status tdv_ini_write(FILE *out, const tdv_ini_schema *schema, const void *ta
     char head[MAX_SECTION_CHARS + 3];
     if (!is_present(schema, si, target)) continue;
     if (!first && fputc('\n', out) == EOF)
-      return TDV_FAIL(err, TDV_EIO, "ini: write failed");
+      return TDV_FAIL(err, TDV_EIO, "ini: write failed: %s", strerror(errno));
     first = 0;
     snprintf(head, sizeof head, "[%s]", sec->name);
     if ((s = put_line(out, head, sec->doc, err)) != TDV_OK) return s;
@@ -727,6 +728,6 @@ tdv_status tdv_ini_write(FILE *out, const tdv_ini_schema *schema, const void *ta
           (s = write_key(out, &schema->keys[ki], target, err)) != TDV_OK)
         return s;
   }
-  if (ferror(out)) return TDV_FAIL(err, TDV_EIO, "ini: write failed");
+  if (ferror(out)) return TDV_FAIL(err, TDV_EIO, "ini: write failed: %s", strerror(errno));
   return TDV_OK;
 }

@@ -10,6 +10,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <errno.h>
 #include <string.h>
 
 #include <gsl/gsl_rng.h>
@@ -592,7 +593,7 @@ tdv_status tdv_sim_row_write(FILE *out, const tdv_sim_row *r, tdv_err *err) {
     n = fprintf(out, ",%.17g,%.17g,%.17g,%.17g,%d", r->iso_strain, r->iso_angle,
                 r->elastic_energy, r->elastic_residual, r->elastic_iterations);
   if (n >= 0) n = fputc('\n', out) == EOF ? -1 : 0;
-  if (n < 0) return TDV_FAIL(err, TDV_EIO, "series: write failed");
+  if (n < 0) return TDV_FAIL(err, TDV_EIO, "series: write failed: %s", strerror(errno));
   return TDV_OK;
 }
 

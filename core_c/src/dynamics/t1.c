@@ -151,10 +151,11 @@ tdv_status tdv_t1_handover(const tdv_mesh *m, const tdv_fields *f, tdv_idx e,
   ta_old = 0.5 * (tdv_fields_active(f, h0) + tdv_fields_active(f, h1));
   ta = 2.0 * ta_out - ta_old;
   total = hypot(p[2][0] - p[3][0], p[2][1] - p[3][1]);
-  if (!isfinite(ta) || !isfinite(total) || !isfinite(total - ta))
-    return TDV_FAIL(err, TDV_ERANGE,
-                    "t1: handover of edge %d is not finite (T %g, Ta %g)",
-                    (int)e, total, ta);
+  if (!isfinite(ta) || !isfinite(total) || !isfinite(total - ta)) /* no nan in messages */
+    return TDV_FAIL(err, TDV_ERANGE, "t1: handover of edge %d overflows: %s", (int)e,
+                    !isfinite(total) ? "the new edge's length |t_c - t_d|"
+                    : !isfinite(ta)  ? "the active tensions of the kite's edges"
+                                     : "its passive part T - Ta");
   out->T_total = total;
   out->T_active = ta;
   out->T_passive = total - ta;

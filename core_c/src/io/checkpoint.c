@@ -73,7 +73,7 @@ tdv_status tdv_checkpoint_write(const char *path, const char *revision,
   ok = ok && fprintf(af.fp, "checksum %016" PRIx64 "\n", h) > 0;
   if (!ok) {
     tdv_file_atomic_discard(&af);
-    return TDV_FAIL(err, TDV_EIO, "checkpoint %.200s: write failed", path);
+    return TDV_FAIL(err, TDV_EIO, "checkpoint %.200s: write failed: %s", path, strerror(errno));
   }
   return tdv_file_atomic_commit(&af, err);
 }
@@ -133,7 +133,7 @@ static unsigned char *read_all(const char *path, size_t *size, tdv_err *err) {
   if (buf && fread(buf, 1, *size, fp) != *size) {
     free(buf);
     buf = NULL;
-    TDV_FAIL(err, TDV_EIO, "checkpoint %.200s: read error", path);
+    TDV_FAIL(err, TDV_EIO, "checkpoint %.200s: read error: %s", path, strerror(errno));
   }
   fclose(fp);
   return buf;

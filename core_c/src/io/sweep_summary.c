@@ -6,6 +6,7 @@
  */
 #include <math.h>
 #include <stdlib.h>
+#include <errno.h>
 #include <string.h>
 
 #include "internal.h"
@@ -103,7 +104,7 @@ tdv_status tdv_sweep_summary_header(FILE *out, const tdv_sweep *sw, tdv_err *err
     ok &= fprintf(out, ",%s", tdv_sweep_axis_key(sw, a)) > 0;
   for (size_t i = 0; i < NSTATS; i++) ok &= fprintf(out, ",%s", kStats[i]) > 0;
   ok &= fputc('\n', out) != EOF;
-  return ok ? TDV_OK : TDV_FAIL(err, TDV_EIO, "sweep: cannot write summary.csv");
+  return ok ? TDV_OK : TDV_FAIL(err, TDV_EIO, "sweep: cannot write summary.csv: %s", strerror(errno));
 }
 
 /* text as one CSV field, quoted, inner quotes doubled (RFC 4180). */
@@ -132,5 +133,5 @@ tdv_status tdv_sweep_summary_row(FILE *out, const tdv_sweep *sw, const tdv_sweep
   for (size_t i = 0; i < NSTATS && ok; i++)
     ok = st ? fprintf(out, ",%.17g", v[i]) > 0 : fputc(',', out) != EOF;
   ok = ok && fputc('\n', out) != EOF;
-  return ok ? TDV_OK : TDV_FAIL(err, TDV_EIO, "sweep: cannot write summary.csv");
+  return ok ? TDV_OK : TDV_FAIL(err, TDV_EIO, "sweep: cannot write summary.csv: %s", strerror(errno));
 }
