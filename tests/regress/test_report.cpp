@@ -289,12 +289,14 @@ TEST_CASE("report source: steady order, strain rate and the source convention",
 TEST_CASE("report isogonal: the mean field at the runs' measured isogonal strain",
           "[regress][report]") {
   const std::string dir = fresh("isogonal");
-  std::ofstream(dir + "/sweep.ini") << kScene << "[sweep]\ninitial.shear = 0.1, 0.2\n[report]\n"
+  std::ofstream(dir + "/sweep.ini") << kScene << "[sweep]\ninitial.shear = 0.1, 0.2, 0.3\n[report]\n"
                                     << "kind = isogonal\nx = initial.shear\n";
   // iso_strain 0.04 and 0.08 over the window, its axis 1.5 (pi/2 - 0.07);
-  // N 0.06 and 0.12 along theta 1.5.
-  const double U[2] = {0.04, 0.08};
-  for (int p = 0; p < 2; p++) {
+  // N 0.06 and 0.12 along theta 1.5.  A third point at U = 0.3 lowers the
+  // threshold 0.6 - 0.6 U to 0.42 < q0 = 0.45 (its q_reset): past the
+  // closure's range, so no mean field there, said in report.md.
+  const double U[3] = {0.04, 0.08, 0.3};
+  for (int p = 0; p < 3; p++) {
     const std::string run = dir + "/runs/p" + std::to_string(p) + "_r0";
     fs::create_directories(run);
     std::ofstream f(run + "/series.csv");
@@ -302,14 +304,18 @@ TEST_CASE("report isogonal: the mean field at the runs' measured isogonal strain
     f << "step,t,q,N,theta,aspect_ratio,elongation,t1_cycles,q_reset,iso_strain,iso_angle\n";
     for (int k = 0; k <= 25; k++)
       f << 10 * k << "," << 0.1 * k << ",0.4," << 1.5 * U[p] << ",1.5," << std::exp(-0.1 * k)
-        << "," << std::exp(-0.05 * k) << ",5,0.36," << U[p] << ",1.5\n";
+        << "," << std::exp(-0.05 * k) << ",5," << (p == 2 ? 0.45 : 0.36) << "," << U[p] << ",1.5\n";
   }
-  write_summary(dir, {{"p0_r0", 0}, {"p1_r0", 0}});
+  write_summary(dir, {{"p0_r0", 0}, {"p1_r0", 0}, {"p2_r0", 0}});
   const tdvt::run_result r = tdvt::run_tdv("report " + dir + " --out " + dir + "/out", dir + "/io");
   INFO(r.err);
   REQUIRE(r.status == 0);
   const auto rows = table_of(dir + "/out/isogonal.csv");
-  REQUIRE(rows.size() == 2);
+  REQUIRE(rows.size() == 3);
+  CHECK(rows[2].at("N_mf") == "nan");
+  CHECK(num(rows[2], "N_star_mean") == Approx(0.45).epsilon(1e-14));
+  CHECK(slurp(dir + "/out/report.md").find("x = 0.3: no mean field: meanfield: isogonal: U = 0.3") !=
+        std::string::npos);
   for (int p = 0; p < 2; p++) {
     tdv_meanfield_scene mf;
     tdv_meanfield_scene_default(&mf);

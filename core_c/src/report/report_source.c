@@ -52,6 +52,7 @@ typedef struct point_stat {
   double mf_N, mf_rate;            /* over the runs' window and fit */
   double mf_N_steady, mf_rate_steady, mf_weak;
   double mf_renewal_N, mf_renewal_rate, mf_theta;
+  char no_model[256];              /* why the model has no value here, or "" */
 } point_stat;
 
 /* The circular mean of the axes a[n] (mod pi) over the rows in [lo, hi]. */
@@ -189,27 +190,38 @@ static tdv_status source_model(const rp_sweep *rs, const rp_run *run, point_stat
 }
 
 /* Isogonal: the steady states of both models at U, the runs' measured
-   isogonal strain where the series has it, else |x|. */
+   isogonal strain where the series has it, else |x|.  A U past the
+   closure's legal range (a threshold at or below q0, or a kick width <= 0:
+   TDV_EINVAL) leaves the point's model NAN and says why in p->no_model;
+   any other failure is the report's. */
 static tdv_status isogonal_model(const rp_sweep *rs, point_stat *p, tdv_err *err) {
   tdv_meanfield_scene mf;
   tdv_meanfield_isogonal fp, rn;
+  tdv_err e = {0};
   tdv_status st;
+  p->mf_N = p->mf_rate = p->mf_theta = p->mf_renewal_N = p->mf_renewal_rate = NAN;
   p->U = isfinite(p->mean[R_U]) ? p->mean[R_U] : fabs(p->x);
   mf_scene(rs, p, &mf);
   mf.has_isogonal = 1;
   mf.iso_U = p->U;
   mf.iso_model = TDV_MF_ISO_FOKKER_PLANCK;
-  st = tdv_meanfield_isogonal_steady(&mf, p->U, &fp, err);
+  st = tdv_meanfield_isogonal_steady(&mf, p->U, &fp, &e);
   mf.iso_model = TDV_MF_ISO_RENEWAL;
-  if (st == TDV_OK) st = tdv_meanfield_isogonal_steady(&mf, p->U, &rn, err);
-  if (st == TDV_OK) {
-    p->mf_N = fp.N;
-    p->mf_rate = 2 * fp.strain_rate; /* d ln a/dt = 2 |dL/dt| */
-    p->mf_theta = fp.theta;
-    p->mf_renewal_N = rn.N;
-    p->mf_renewal_rate = 2 * rn.strain_rate;
+  if (st == TDV_OK) st = tdv_meanfield_isogonal_steady(&mf, p->U, &rn, &e);
+  if (st == TDV_EINVAL) {
+    snprintf(p->no_model, sizeof p->no_model, "%.200s (q0 = %.3f)", e.msg, p->q0);
+    return TDV_OK;
   }
-  return st;
+  if (st != TDV_OK) {
+    if (err) *err = e;
+    return st;
+  }
+  p->mf_N = fp.N;
+  p->mf_rate = 2 * fp.strain_rate; /* d ln a/dt = 2 |dL/dt| */
+  p->mf_theta = fp.theta;
+  p->mf_renewal_N = rn.N;
+  p->mf_renewal_rate = 2 * rn.strain_rate;
+  return TDV_OK;
 }
 
 static tdv_status write_csv(const rp_sweep *rs, const char *name, const point_stat *p, int np,
@@ -322,6 +334,8 @@ static void headline(const rp_sweep *rs, FILE *md, const point_stat *p, int np, 
               q->mean[R_THETA], q->mean[R_RATE], q->sd[R_RATE], q->mf_rate, q->mf_rate_steady,
               q->mean[R_ELONG], q->mean[R_QSTAR]);
   }
+  for (int i = 0; i < np; i++)
+    if (p[i].no_model[0]) fprintf(md, "%sx = %g: no mean field: %s\n", i ? "" : "\n", p[i].x, p[i].no_model);
   fputs(iso ? "\nThe paper (fig:6 F, G): N* \"predicted quite precisely\", the strain rate "
               "underestimated by eq:U_dot; the flow perpendicular to the cell elongation.\n\n"
               "Files: isogonal.csv, isogonal.png.\n"
