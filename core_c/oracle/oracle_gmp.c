@@ -74,30 +74,6 @@ static void to_integers(int n, const double *v, mpz_t *z) {
   }
 }
 
-int tdv_oracle_orient2d(const double a[2], const double b[2],
-                        const double c[2]) {
-  const double v[6] = {a[0], a[1], b[0], b[1], c[0], c[1]};
-  mpz_t z[6], det, t;
-  int s, k;
-  for (k = 0; k < 6; ++k) mpz_init(z[k]);
-  mpz_init(det);
-  mpz_init(t);
-  to_integers(6, v, z);
-  /* det [b - a, c - a] = (bx - ax)(cy - ay) - (by - ay)(cx - ax). */
-  mpz_sub(z[2], z[2], z[0]);
-  mpz_sub(z[3], z[3], z[1]);
-  mpz_sub(z[4], z[4], z[0]);
-  mpz_sub(z[5], z[5], z[1]);
-  mpz_mul(det, z[2], z[5]);
-  mpz_mul(t, z[3], z[4]);
-  mpz_sub(det, det, t);
-  s = mpz_sgn(det);
-  mpz_clear(t);
-  mpz_clear(det);
-  for (k = 0; k < 6; ++k) mpz_clear(z[k]);
-  return s;
-}
-
 /* Sign of (b - a) . (d - c) (is_cross = 0) or (b - a) x (d - c). */
 static int difference_products(const double a[2], const double b[2],
                                const double c[2], const double d[2],
@@ -127,6 +103,12 @@ static int difference_products(const double a[2], const double b[2],
   mpz_clear(det);
   for (k = 0; k < 8; ++k) mpz_clear(z[k]);
   return s;
+}
+
+int tdv_oracle_orient2d(const double a[2], const double b[2],
+                        const double c[2]) {
+  /* det [b - a, c - a] = (b - a) x (c - a). */
+  return difference_products(a, b, a, c, 1);
 }
 
 int tdv_oracle_dot_sign(const double a[2], const double b[2],
