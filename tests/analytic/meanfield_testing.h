@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
 extern "C" {
 #include "tdv/tdv_meanfield.h"
 }
+
+#include "scratch.h"
 
 namespace mft {
 
@@ -91,9 +91,9 @@ inline std::vector<tdv_meanfield_row> solve(const tdv_meanfield_scene &s) {
   return rows;
 }
 
-// A scratch file in /tmp named for this process, removed by the caller.
+// A scratch file (tdvt::scratch) holding text.
 inline std::string scratch(const std::string &name, const std::string &text) {
-  const std::string path = "/tmp/tdv_mf_" + std::to_string((long)getpid()) + "_" + name;
+  const std::string path = tdvt::scratch(name);
   FILE *f = std::fopen(path.c_str(), "w");
   REQUIRE(f != nullptr);
   std::fputs(text.c_str(), f);

@@ -51,7 +51,7 @@ std::vector<double> fields(const std::string &line) {
 
 const std::string kCases = std::string(TDV_SOURCE_DIR) + "/cases/meanfield/";
 std::string outdir(const std::string &name) {
-  return "/tmp/tdv_mf_cli_" + std::to_string((long)getpid()) + "_" + name;
+  return tdvt::scratch(name);
 }
 
 }  // namespace

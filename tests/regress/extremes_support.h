@@ -43,6 +43,7 @@ extern "C" {
 }
 #include "mesh_fixtures.h"
 #include "program.h"
+#include "scratch.h"
 
 namespace tdvx {
 
@@ -124,15 +125,6 @@ inline void exact_range(const tdv_mesh *m, int *k_lo, int *k_hi) {
 }
 
 // ---- files and the program -----------------------------------------------
-
-// A fresh scratch directory of this file's tests (one per test case, so
-// ctest -j runs them side by side).
-inline std::string scratch(const std::string &name) {
-  fs::path p = fs::temp_directory_path() / ("tdv_test_extremes_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
 
 using tdvt::run_result;
 using tdvt::run_tdv;

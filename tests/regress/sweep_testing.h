@@ -14,11 +14,12 @@
 #include <vector>
 
 #include "program.h"
+#include "scratch.h"
 
 namespace tdvt {
 namespace sweep {
 
-inline std::string dir_of(const std::string &name) { return "/tmp/tdv_test_sweep_" + name; }
+inline std::string dir_of(const std::string &name) { return tdvt::scratch(name); }
 
 inline std::string write_sweep(const std::string &name, const std::string &text) {
   const std::string path = dir_of(name + ".ini");

@@ -17,6 +17,7 @@ extern "C" {
 #include "tdv/tdv_version.h"
 }
 #include "program.h"
+#include "scratch.h"
 
 namespace {
 
@@ -24,7 +25,7 @@ const std::vector<std::string> commands = {"run", "meanfield", "check", "kite",
                                            "ltc", "case",      "bench"};
 
 tdvt::run_result tdv(const std::string &args) {
-  return tdvt::run_tdv(args, "/tmp/tdv_test_cli_io");
+  return tdvt::run_tdv(args, tdvt::scratch("io"));
 }
 
 std::vector<std::string> lines_of(const std::string &text) {
@@ -113,7 +114,7 @@ TEST_CASE("tdv bench refuses or marks results of uncommitted sources", "[regress
   CHECK(tdv_bench_revision_committed("") == 0);
 
   // RESULTS.md names its revision; a dirty one opens with the warning.
-  const std::string dir = "/tmp/tdv_test_cli_bench";
+  const std::string dir = tdvt::scratch("bench");
   std::filesystem::create_directories(dir);
   for (const char *rev : {"12ef33d599b8", "12ef33d599b8-dirty"}) {
     REQUIRE(tdv_bench_report(dir.c_str(), rev) == 0);

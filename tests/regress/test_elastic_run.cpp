@@ -19,10 +19,11 @@ extern "C" {
 #include "mesh_fixtures.h"
 #include "owners.h"
 #include "program.h"
+#include "scratch.h"
 
 namespace {
 
-std::string scratch(const std::string &name) { return "/tmp/tdv_test_elastic_" + name; }
+using tdvt::scratch;
 
 std::string write_file(const std::string &name, const std::string &text) {
   const std::string path = scratch(name);

@@ -21,10 +21,11 @@ extern "C" {
 #include "mesh_fixtures.h"
 #include "owners.h"
 #include "program.h"
+#include "scratch.h"
 
 namespace {
 
-std::string scratch(const std::string &name) { return "/tmp/tdv_test_events_" + name; }
+using tdvt::scratch;
 
 using table = std::map<std::string, std::vector<double>>;
 

@@ -267,7 +267,7 @@ TEST_CASE("`tdv run`: a flattening that inverts a triangle exits 1 naming step, 
   // across the edge 6-7 against the area terms, and the orientation check
   // after the flattening (sim.c) stops the run in step 1.  The last good
   // state -- the initial one -- is written to final.mesh.
-  std::string dir = scratch("invert");
+  std::string dir = tdvt::scratch_dir("invert");
   tdvt::tri_list t = tdvt::lattice(5, 5, 1.0);
   std::vector<double> target = t.xy;
   target[2 * 12 + 1] -= 1.0;
@@ -318,7 +318,7 @@ TEST_CASE("`tdv run`: a non-finite number in a mesh file exits 2 naming file and
   // vertex line, a face line and a half-edge line: inf, nan and a decimal
   // that overflows (1e999) are all refused by the reader (mesh_io.c) before
   // any step, as bad input.
-  std::string dir = scratch("nonfinite");
+  std::string dir = tdvt::scratch_dir("nonfinite");
   tdvt::tri_list t = tdvt::lattice(5, 4, 1.0);
   std::string good = dir + "/good.mesh";
   write_mesh_with_targets(good, t, t.xy);

@@ -116,7 +116,7 @@ TEST_CASE("`tdv run` on the exactly co-circular lattice: deterministic, and the 
   // tests comes close enough to co-circular for plain doubles to get the
   // sign wrong.  Had one, the outputs would differ, or a cycle would end
   // the run with exit 1 and the flip cap's message naming the edges.
-  std::string dir = scratch("cocircular_run");
+  std::string dir = tdvt::scratch_dir("cocircular_run");
   mesh_ptr m = tdvt::build(square_lattice(8, 7, 0.875));
   REQUIRE(m);
   fields_ptr f(tdv_fields_alloc(2 * m->ne, nullptr));

@@ -290,7 +290,7 @@ TEST_CASE("every hand-built kite scaled by 2^k keeps its T1 decision: `tdv kite`
   // The program itself on passive_flip (README of cases/kites: l = -2,
   // flips) at the two ends: everything it reads is a small dyadic number
   // times 2^k, exact down to 2^-1068 (0.25 * 2^-1068 = 2^-1070).
-  std::string dir = scratch("kite_cli");
+  std::string dir = tdvt::scratch_dir("kite_cli");
   for (int k : {-1068, 1018}) {
     INFO("k = " << k);
     char buf[2048];

@@ -21,13 +21,14 @@ extern "C" {
 }
 
 #include "program.h"
+#include "scratch.h"
 
 namespace {
 
 using tdvt::run_result;
 using tdvt::slurp;
 
-std::string scratch(const std::string &name) { return "/tmp/tdv_issue13_" + name; }
+using tdvt::scratch;
 
 std::string write_file(const std::string &name, const std::string &text) {
   const std::string path = scratch(name);

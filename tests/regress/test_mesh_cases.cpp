@@ -19,6 +19,7 @@ extern "C" {
 #include "tdv/tdv_case.h"
 }
 #include "program.h"
+#include "scratch.h"
 
 namespace fs = std::filesystem;
 
@@ -35,12 +36,7 @@ std::vector<std::string> case_names() {
 }
 
 // A fresh scratch folder.
-fs::path scratch(const std::string &name) {
-  fs::path p = fs::path("/tmp") / ("tdv_test_mesh_cases_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path scratch(const std::string &name) { return tdvt::scratch_dir(name); }
 
 void write(const fs::path &p, const std::string &text) {
   std::ofstream f(p);
@@ -158,7 +154,7 @@ TEST_CASE("expected.txt: differences are counted and named, bad lines name file:
 }
 
 TEST_CASE("tdv case: a table, exit 1 when a case differs, 2 for bad input", "[regress][mesh_case]") {
-  tdvt::run_result res = tdvt::run_tdv("case " + cases_dir.string(), "/tmp/tdv_test_mesh_cases_io");
+  tdvt::run_result res = tdvt::run_tdv("case " + cases_dir.string(), tdvt::scratch("io"));
   CHECK(res.status == 0);
   CHECK(res.out.find("two_rhombi_order                2       0  4-5>6-7,0-1>2-3  ok (10)") !=
         std::string::npos);

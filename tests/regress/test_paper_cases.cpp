@@ -14,6 +14,7 @@
 #include <string>
 
 #include "program.h"
+#include "scratch.h"
 
 namespace fs = std::filesystem;
 
@@ -27,7 +28,7 @@ struct figure {
 void sweep_and_report(const figure &f) {
   const std::string cases = std::string(TDV_SOURCE_DIR) + "/cases/paper/reduced";
   INFO(f.file);
-  const std::string out = std::string("/tmp/tdv_test_paper_") + f.file;
+  const std::string out = tdvt::scratch(f.file);
   const std::string file = cases + "/" + f.file + ".ini";
   fs::remove_all(out);
   tdvt::run_result r = tdvt::run_tdv("sweep " + file + " --out " + out + " --jobs 2", out + "_io");
@@ -69,7 +70,7 @@ TEST_CASE("paper cases: the reduced sweeps of the elastic model run and report",
 
 TEST_CASE("a run writes series.png, and [output] frames a picture every K rows",
           "[regress][paper]") {
-  const std::string dir = "/tmp/tdv_test_paper_frames", scene = dir + ".ini";
+  const std::string dir = tdvt::scratch("frames"), scene = dir + ".ini";
   fs::remove_all(dir);
   std::ofstream(scene) << "[run]\nseed = 2\nduration = 0.5\noutput_every = 10\n[initial]\n"
                           "nx = 10\nny = 8\n[output]\nframes = 3\n";

@@ -17,6 +17,7 @@ extern "C" {
 #include "tdv/tdv_meanfield.h"
 }
 #include "program.h"
+#include "scratch.h"
 
 namespace {
 
@@ -24,7 +25,7 @@ namespace fs = std::filesystem;
 using tdvt::slurp;
 
 std::string fresh(const std::string &name) {
-  const std::string dir = "/tmp/tdv_test_report_" + name;
+  const std::string dir = tdvt::scratch(name);
   fs::remove_all(dir);
   fs::create_directories(dir + "/runs");
   return dir;

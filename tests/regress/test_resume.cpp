@@ -25,10 +25,11 @@ extern "C" {
 #include "mesh_fixtures.h"
 #include "owners.h"
 #include "program.h"
+#include "scratch.h"
 
 namespace {
 
-std::string scratch(const std::string &name) { return "/tmp/tdv_test_resume_" + name; }
+using tdvt::scratch;
 
 using tdvt::run_result;
 using tdvt::slurp;

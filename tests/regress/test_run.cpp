@@ -24,12 +24,11 @@ extern "C" {
 }
 #include "mesh_fixtures.h"
 #include "program.h"
+#include "scratch.h"
 
 namespace {
 
-std::string scratch(const std::string &name) {
-  return std::string("/tmp/tdv_test_run_") + name;
-}
+using tdvt::scratch;
 
 // A small scene written to a file; extra lines are appended (later keys of
 // a section must not repeat: callers only add new sections).

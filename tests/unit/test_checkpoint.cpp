@@ -19,9 +19,11 @@ extern "C" {
 #include "tdv/tdv_file.h"
 }
 
+#include "scratch.h"
+
 namespace {
 
-std::string scratch(const std::string &name) { return "/tmp/tdv_test_checkpoint_" + name; }
+using tdvt::scratch;
 
 std::string slurp(const std::string &path) {
   std::ifstream in(path, std::ios::binary);
@@ -111,7 +113,7 @@ TEST_CASE("checkpoint: truncated, corrupted or foreign files are TDV_EPARSE, no 
   CHECK(tdv_checkpoint_write(path.c_str(), "rev", unnamed, 1, &err) == TDV_EINVAL);
   CHECK(tdv_checkpoint_write(path.c_str(), "two\nlines", items, 1, &err) == TDV_EINVAL);
   CHECK(tdv_checkpoint_write(nullptr, "rev", items, 1, &err) == TDV_EINVAL);
-  CHECK(tdv_checkpoint_write("/tmp/no/such/folder/ck", "rev", items, 1, &err) == TDV_EIO);
+  CHECK(tdv_checkpoint_write(scratch("no/such/folder/ck").c_str(), "rev", items, 1, &err) == TDV_EIO);
   CHECK(slurp(path) == good); // the failed writes left it alone
 }
 
@@ -138,7 +140,7 @@ TEST_CASE("atomic files: the target is the old file or the new one, never a part
   CHECK(access(af.tmp, F_OK) != 0);
   tdv_file_atomic_discard(&af); // no-op once closed
   CHECK(tdv_file_atomic_commit(&af, &err) == TDV_EINVAL);
-  CHECK(tdv_file_atomic_open(&af, "/tmp/no/such/folder/x", &err) == TDV_EIO);
+  CHECK(tdv_file_atomic_open(&af, scratch("no/such/folder/x").c_str(), &err) == TDV_EIO);
   CHECK(std::string(err.msg).find("cannot create") != std::string::npos);
   CHECK(tdv_file_atomic_open(&af, std::string(2000, 'a').c_str(), &err) == TDV_EINVAL);
 }

@@ -21,6 +21,7 @@ extern "C" {
 }
 #include "mesh_fixtures.h"
 #include "owners.h"
+#include "scratch.h"
 
 namespace {
 
@@ -184,7 +185,7 @@ TEST_CASE("measure: a known sequence of flips has the known t1_rate", "[unit][me
   std::vector<unsigned char> ring = tdvt::ring_of(m.get());
   tdv_err err{};
   REQUIRE(tdv_voronoi_vertices(m.get(), &geo, cc.data(), &err) == TDV_OK);
-  const std::string path = "/tmp/tdv_test_measure_flips.mesh";
+  const std::string path = tdvt::scratch("flips.mesh");
   REQUIRE(tdv_mesh_io_write_path(path.c_str(), m.get(), f.get(), cc.data(), ring.data(), "test",
                                  &err) == TDV_OK);
 

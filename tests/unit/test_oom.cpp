@@ -30,6 +30,7 @@ extern "C" {
 }
 #include "mesh_fixtures.h"
 #include "owners.h"
+#include "scratch.h"
 
 namespace {
 
@@ -174,7 +175,7 @@ TEST_CASE("oom: reading and writing files, kites", "[unit][oom]") {
   REQUIRE(sim);
   tdv_sim_row row;
   REQUIRE(tdv_sim_measure(sim.get(), &row, &err) == TDV_OK);
-  const std::string path = "/tmp/tdv_test_oom.mesh";
+  const std::string path = tdvt::scratch("oom.mesh");
   CHECK(exhaust([&](tdv_err *e) {
           return tdv_mesh_io_write_path(path.c_str(), tdv_sim_mesh(sim.get()),
                                         tdv_sim_fields(sim.get()),
@@ -193,7 +194,7 @@ TEST_CASE("oom: reading and writing files, kites", "[unit][oom]") {
         }) >= 10);
 
   // A series.csv of a run: the table, the summary's statistics, series.png.
-  const std::string csv = "/tmp/tdv_test_oom_series.csv", png = "/tmp/tdv_test_oom_series.png";
+  const std::string csv = tdvt::scratch("series.csv"), png = tdvt::scratch("series.png");
   {
     std::ofstream f(csv);
     f << "step,t,cells,t1_total,t1_rate,q,N,aspect_ratio,elongation\n";

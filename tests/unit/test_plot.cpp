@@ -18,6 +18,7 @@ extern "C" {
 }
 #include "png_image.h"
 #include "program.h"
+#include "scratch.h"
 
 namespace {
 
@@ -45,7 +46,7 @@ TEST_CASE("plot: size of a grid of panels; a diagonal line through the box centr
   REQUIRE(tdv_plot_range(p.get(), 0, 0, 1, 0, 1, &err) == TDV_OK);
   REQUIRE(tdv_plot_labels(p.get(), 0, "x", "y", "panel", &err) == TDV_OK);
   REQUIRE(tdv_plot_add(p.get(), 0, TDV_PLOT_LINE, 3, NULL, x, y, NULL, 2, &err) == TDV_OK);
-  const std::string path = "/tmp/tdv_test_plot_grid.png";
+  const std::string path = tdvt::scratch("grid.png");
   REQUIRE(tdv_plot_write_png(p.get(), path.c_str(), &err) == TDV_OK);
   const image im = load(path);
   CHECK(im.width == 3 * TDV_PLOT_PANEL_W);
@@ -58,7 +59,7 @@ TEST_CASE("plot: size of a grid of panels; a diagonal line through the box centr
   CHECK(im.at(kBoxX + kBoxW / 4, kBoxY + kBoxH / 4) == 0xffffffu);
   // An empty panel is drawn too (axes), and the bytes are a function of
   // the calls only.
-  const std::string again = "/tmp/tdv_test_plot_grid2.png";
+  const std::string again = tdvt::scratch("grid2.png");
   REQUIRE(tdv_plot_write_png(p.get(), again.c_str(), &err) == TDV_OK);
   CHECK(tdvt::slurp(path) == tdvt::slurp(again));
 }
@@ -72,7 +73,7 @@ TEST_CASE("plot: bands, values with a colour scale, non-finite points skipped", 
   REQUIRE(tdv_plot_add(p.get(), 0, TDV_PLOT_BAND, 0, "band", x, lo, hi, 4, &err) == TDV_OK);
   REQUIRE(tdv_plot_colour_scale(p.get(), 0, 0, 1, "c", &err) == TDV_OK);
   REQUIRE(tdv_plot_add(p.get(), 0, TDV_PLOT_VALUES, 0, NULL, x, hi, c, 4, &err) == TDV_OK);
-  const std::string path = "/tmp/tdv_test_plot_band.png";
+  const std::string path = tdvt::scratch("band.png");
   REQUIRE(tdv_plot_write_png(p.get(), path.c_str(), &err) == TDV_OK);
   const image im = load(path);
   CHECK(im.width == TDV_PLOT_PANEL_W);
@@ -102,13 +103,13 @@ TEST_CASE("plot: errors", "[unit][plot]") {
     REQUIRE(tdv_plot_add(p.get(), 1, TDV_PLOT_POINTS, k, NULL, x, x, NULL, 1, &err) == TDV_OK);
   CHECK(tdv_plot_add(p.get(), 1, TDV_PLOT_POINTS, 0, NULL, x, x, NULL, 1, &err) == TDV_EINVAL);
   CHECK(std::string(err.msg).find("more than") != std::string::npos);
-  CHECK(tdv_plot_write_png(p.get(), "/tmp/tdv_test_plot_no_such_folder/x.png", &err) == TDV_EIO);
-  CHECK(std::string(err.msg).find("/tmp/tdv_test_plot_no_such_folder/x.png") != std::string::npos);
+  CHECK(tdv_plot_write_png(p.get(), tdvt::scratch("no_such_folder/x.png").c_str(), &err) == TDV_EIO);
+  CHECK(std::string(err.msg).find(tdvt::scratch("no_such_folder/x.png")) != std::string::npos);
 }
 
 TEST_CASE("series.png of a run's series.csv, of a mean-field comparison; bad files",
           "[unit][plot]") {
-  const std::string run = "/tmp/tdv_test_plot_series.csv", mf = "/tmp/tdv_test_plot_mf.csv";
+  const std::string run = tdvt::scratch("series.csv"), mf = tdvt::scratch("mf.csv");
   {
     std::ofstream f(run);
     f << "step,t,cells,q,N,aspect_ratio,t1_rate\n";
@@ -120,18 +121,18 @@ TEST_CASE("series.png of a run's series.csv, of a mean-field comparison; bad fil
       << "0,0.3,0.5,1,0,0.3,0.5,1,0\n1,0.4,0.2,2,1,0.38,0.25,1.8,1.2\n";
   }
   tdv_err err{};
-  const std::string png = "/tmp/tdv_test_plot_series.png";
+  const std::string png = tdvt::scratch("series.png");
   REQUIRE(tdv_plot_series_png(run.c_str(), png.c_str(), "run", &err) == TDV_OK);
   image im = load(png);
   CHECK(im.width == 2 * TDV_PLOT_PANEL_W);
   CHECK(im.height == 40 + 2 * TDV_PLOT_PANEL_H);
   REQUIRE(tdv_plot_series_png(mf.c_str(), png.c_str(), NULL, &err) == TDV_OK);
-  const std::string bad = "/tmp/tdv_test_plot_bad.csv";
+  const std::string bad = tdvt::scratch("bad.csv");
   std::ofstream(bad) << "t,x\n0,1\n";
   CHECK(tdv_plot_series_png(bad.c_str(), png.c_str(), NULL, &err) == TDV_EPARSE);
   CHECK(std::string(err.msg).find("not a series.csv") != std::string::npos);
   std::ofstream(bad) << "t,q,N,aspect_ratio,t1_rate\n0,0.3,0.5,x,0\n";
   CHECK(tdv_plot_series_png(bad.c_str(), png.c_str(), NULL, &err) == TDV_EPARSE);
   CHECK(std::string(err.msg).find(bad + ":2: column 'aspect_ratio'") != std::string::npos);
-  CHECK(tdv_plot_series_png("/tmp/tdv_test_plot_missing.csv", png.c_str(), NULL, &err) == TDV_EIO);
+  CHECK(tdv_plot_series_png(tdvt::scratch("missing.csv").c_str(), png.c_str(), NULL, &err) == TDV_EIO);
 }

@@ -15,6 +15,7 @@ extern "C" {
 #include "tdv/tdv_sweep.h"
 }
 #include "owners.h"
+#include "scratch.h"
 
 namespace {
 
@@ -22,7 +23,7 @@ namespace {
 // to the path it was loaded from (tdv_sweep.h).
 const std::string &write(const std::string &name, const std::string &text) {
   static std::deque<std::string> kept; // push_back keeps references valid
-  kept.push_back("/tmp/tdv_test_sweep_" + name);
+  kept.push_back(tdvt::scratch(name));
   std::ofstream(kept.back()) << text;
   return kept.back();
 }
@@ -84,7 +85,7 @@ TEST_CASE("sweep: the grid in file order, the first axis slowest, with names, se
   CHECK(tdv_sweep_run_at(sw.get(), 12, &bad, &err) == TDV_EINVAL);
   // A plain scene is not a sweep file.
   CHECK(tdv_sweep_is_sweep_file(write("plain.ini", kScene).c_str()) == 0);
-  CHECK(tdv_sweep_is_sweep_file("/tmp/tdv_test_sweep_none.ini") == 0);
+  CHECK(tdv_sweep_is_sweep_file(tdvt::scratch("none.ini").c_str()) == 0);
 }
 
 TEST_CASE("sweep: zip moves axes together at the place of its first axis, names padded",
@@ -186,7 +187,7 @@ TEST_CASE("sweep: bad files are TDV_EPARSE naming file:line and key", "[unit][sw
   sw = load(write("no_seed.ini", "[run]\nduration = 1\n[sweep]\n"), &err);
   CHECK(!sw);
   CHECK(std::string(err.msg).find("[run] seed is required") != std::string::npos);
-  sw = load("/tmp/tdv_test_sweep_missing.ini", &err);
+  sw = load(tdvt::scratch("missing.ini"), &err);
   CHECK(!sw);
   CHECK(err.code == TDV_EIO);
 }
@@ -302,6 +303,6 @@ TEST_CASE("sweep summary: the statistics of a series.csv built by hand", "[unit]
                                0.1, &st, &err) == TDV_EPARSE);
   CHECK(tdv_sweep_series_stats(write("nan.csv", "step,t,cells,t1_total,q,N,aspect_ratio,elongation\n0,0,1,0,x,0,1,1\n").c_str(),
                                0.1, &st, &err) == TDV_EPARSE);
-  CHECK(tdv_sweep_series_stats("/tmp/tdv_test_sweep_none.csv", 0.1, &st, &err) == TDV_EIO);
+  CHECK(tdv_sweep_series_stats(tdvt::scratch("none.csv").c_str(), 0.1, &st, &err) == TDV_EIO);
   CHECK(tdv_sweep_series_stats(path.c_str(), 0, &st, &err) == TDV_EINVAL);
 }

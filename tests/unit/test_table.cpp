@@ -11,6 +11,8 @@ extern "C" {
 #include "tdv/tdv_table.h"
 }
 
+#include "scratch.h"
+
 namespace {
 
 struct table_free {
@@ -19,7 +21,7 @@ struct table_free {
 using table_ptr = std::unique_ptr<tdv_table, table_free>;
 
 std::string write(const std::string &name, const std::string &text) {
-  const std::string path = "/tmp/tdv_test_table_" + name;
+  const std::string path = tdvt::scratch(name);
   std::ofstream(path) << text;
   return path;
 }
@@ -76,7 +78,7 @@ TEST_CASE("table: a header alone is a table of no rows; bad files fail", "[unit]
   t.reset(tdv_table_load(write("empty.csv", "# only a comment\n").c_str(), &err));
   CHECK(!t);
   CHECK(std::string(err.msg).find("no header") != std::string::npos);
-  t.reset(tdv_table_load("/tmp/tdv_test_table_missing.csv", &err));
+  t.reset(tdv_table_load(tdvt::scratch("missing.csv").c_str(), &err));
   CHECK(!t);
   CHECK(err.code == TDV_EIO);
   CHECK(std::string(err.msg).find("No such file") != std::string::npos);
