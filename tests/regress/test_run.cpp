@@ -304,15 +304,17 @@ run_state state_of(const tdv_sim *sim) {
 
 TEST_CASE("the last good state written after a failed step is the state before that step",
           "[regress][run]") {
-  // Three Newton solves a step are too few on this sheared patch once its
-  // tensions have grown: some later step fails.  The library runs the same
-  // scene and seed (the same numbers: determinism), keeping a copy of the
+  // Three Newton solves a step to a tenth of the default tolerance are too
+  // few on this sheared patch at some later step (step 92; at the default
+  // tolerance the predictor makes three enough): it fails.  The library
+  // runs the same scene and seed (the same numbers: determinism), keeping
+  // a copy of the
   // state before each step; the program's final.mesh must be the copy of
   // the step that failed, bit for bit (%.17g), in positions, tensions,
   // topology and ring, and the library's sim must be restored to it.
   const std::string scene = write_scene("late_fail", "duration = 2",
                                         "kind = lattice\nnx = 16\nny = 12\nshear = 0.3",
-                                        "[flatten]\nmax_iter = 3\n");
+                                        "[flatten]\nmax_iter = 3\ngtol = 1e-11\n");
   const std::string out = scratch("late_fail_out");
   std::remove((out + "/final.mesh").c_str());
   run_result r = run_tdv("run " + scene + " --out " + out, "late_fail");

@@ -165,6 +165,11 @@ TEST_CASE("flatten defaults and option checks", "[unit][flatten]") {
   b = o;
   b.cg_max_iter = 0;
   CHECK(tdv_flatten_opts_check(&b, &err) == TDV_EINVAL);
+  CHECK(o.predict == 1);
+  b = o;
+  b.predict = 2;
+  CHECK(tdv_flatten_opts_check(&b, &err) == TDV_EINVAL);
+  CHECK(std::string(err.msg).find("predict") != std::string::npos);
   CHECK(tdv_flatten_ws_alloc(0, 1, 1, &err) == nullptr);
   CHECK(err.code == TDV_EINVAL);
   tdv_flatten_ws_free(nullptr);
@@ -550,6 +555,57 @@ TEST_CASE("the cached solver across time steps: as a fresh one and as Cholesky",
   }
 }
 
+TEST_CASE("the predictor: the last displacement added when it lowers E, else the same bits",
+          "[unit][flatten]") {
+  // A solve from x0 to targets lbar ends at x1 and keeps d = x1 - x0.  The
+  // same problem again from x0 starts at x0 + d = x1 (to rounding, ~1e-16),
+  // whose gradient is below gtol: no solve at all, where the start x0
+  // needs several.  A prediction that raises E -- back from x1 toward the
+  // targets of x0 the predictor goes on to x1 + d, further off -- is not
+  // taken: every bit as without the predictor.
+  tdvt::mesh_ptr m = noisy_lattice(16, 16, 1.0, 0.1);
+  REQUIRE(m);
+  std::vector<double> lbar(m->ne);
+  const std::vector<double> back = lengths(m.get());
+  for (tdv_idx e = 0; e < m->ne; e++) lbar[e] = back[e] * (1.0 + 0.02 * wobble(e));
+  const std::vector<double> x0(m->x, m->x + m->nv), y0(m->y, m->y + m->nv);
+  tdv_geom geo = tdvt::exact_geom();
+  tdv_flatten_opts on = tdv_flatten_opts_default(), off = on;
+  off.predict = 0;
+  tdv_flatten_report rep{};
+  tdv_err err{};
+  ws_ptr wp = make_ws(m.get()), wq = make_ws(m.get());
+  REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &geo, &on, wp.get(), &rep, &err) == TDV_OK);
+  const int from_x0 = rep.iterations;
+  CHECK(from_x0 >= 2);
+  const std::vector<double> x1(m->x, m->x + m->nv), y1(m->y, m->y + m->nv);
+  std::copy(x0.begin(), x0.end(), m->x);
+  std::copy(y0.begin(), y0.end(), m->y);
+  REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &geo, &on, wp.get(), &rep, &err) == TDV_OK);
+  CHECK(rep.iterations == 0);
+  for (tdv_idx v = 0; v < m->nv; v++) {
+    CHECK(m->x[v] == Approx(x1[v]).margin(1e-14));
+    CHECK(m->y[v] == Approx(y1[v]).margin(1e-14));
+  }
+  // The same from x0 on wq, without the predictor, then both back to the
+  // lengths of x0 from x1.
+  std::copy(x0.begin(), x0.end(), m->x);
+  std::copy(y0.begin(), y0.end(), m->y);
+  REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &geo, &off, wq.get(), &rep, &err) == TDV_OK);
+  CHECK(rep.iterations == from_x0);
+  std::vector<double> res[2][2];
+  for (int k = 0; k < 2; k++) {
+    std::copy(x1.begin(), x1.end(), m->x);
+    std::copy(y1.begin(), y1.end(), m->y);
+    REQUIRE(tdv_flatten_solve(m.get(), back.data(), &geo, k ? &off : &on, k ? wq.get() : wp.get(),
+                              &rep, &err) == TDV_OK);
+    res[k][0].assign(m->x, m->x + m->nv);
+    res[k][1].assign(m->y, m->y + m->nv);
+  }
+  CHECK(res[0][0] == res[1][0]);
+  CHECK(res[0][1] == res[1][1]);
+}
+
 TEST_CASE("flatten: the solver's handle, its table, and negative curvature",
           "[unit][flatten]") {
   tdvt::mesh_ptr m = noisy_lattice(16, 16, 1.0, 0.1);
@@ -632,9 +688,11 @@ TEST_CASE("flatten: the solver's handle, its table, and negative curvature",
       CHECK(m->x[v] == Approx(xr[v]).margin(1e-8));
       CHECK(m->y[v] == Approx(yr[v]).margin(1e-8));
     }
-    // Gauss-Newton refused too: TDV_EDEGEN, positions untouched.
+    // Gauss-Newton refused too: TDV_EDEGEN, positions untouched.  From x0
+    // itself: the predictor would start at the minimiser ws2 just found.
     reset();
     counts.degen_left = 2;
+    o.predict = 0;
     CHECK(tdv_flatten_solve(m.get(), lbar.data(), &g, &o, ws2.get(), &rep, &err) ==
           TDV_EDEGEN);
     CHECK(std::string(err.msg).find("not positive definite") != std::string::npos);

@@ -62,6 +62,11 @@ typedef struct tdv_flatten_opts {
                          solve and that of the first, in (0, 1); later ones
                          follow the convergence (flatten.c); default 1e-2 */
   int cg_max_iter;    /* multigrid: CG iterations per solve, >= 1; 200 */
+  int predict;        /* 1: start from the positions moved by the
+                         displacement of ws's last successful solve when
+                         that lowers E (a predictor from the previous
+                         step's motion, tdv_flatten_solve); 0: from the
+                         positions; default 1 */
 } tdv_flatten_opts;
 
 /** The defaults listed above. */
@@ -85,9 +90,11 @@ typedef struct tdv_flatten_report {
  *  Jacobian's triplets at the first Cholesky solve; and the bridge's solver
  *  handle at the first multigrid solve, through that call's geo->spd_alloc
  *  (a later call with a table of another spd_alloc frees it and allocates
- *  anew).  The handle keeps the multigrid hierarchy from call to call, so a
- *  solve depends on the sequence of solves done with ws before it (within
- *  its tolerances; the same sequence gives the same bits).  Opaque. */
+ *  anew).  The handle keeps the multigrid hierarchy from call to call, and
+ *  ws keeps the displacement of its last successful solve (the predictor,
+ *  tdv_flatten_opts predict), so a solve depends on the sequence of solves
+ *  done with ws before it (within its tolerances; the same sequence gives
+ *  the same bits).  Opaque. */
 typedef struct tdv_flatten_ws tdv_flatten_ws;
 
 /** Allocate; NULL with err filled (TDV_EINVAL for counts < 1 or too large
@@ -100,7 +107,8 @@ tdv_flatten_ws *tdv_flatten_ws_alloc(tdv_idx nv, tdv_idx ne, tdv_idx nf,
 void tdv_flatten_ws_free(tdv_flatten_ws *ws);
 
 /** Save the state of ws's solver handle (its schedule and the matrix and
- *  points of its last build; tdv_geom spd_save) into one block of memory
+ *  points of its last build; tdv_geom spd_save) and the displacement of its
+ *  last solve (the predictor's) into one block of memory
  *  that ws owns, *state, of *bytes bytes (fixed for ws's sizes; valid
  *  until the next save or restore, or tdv_flatten_ws_free).  A workspace
  *  that never solved by multigrid saves "no handle".  Errors: TDV_EINVAL
@@ -110,13 +118,13 @@ void tdv_flatten_ws_free(tdv_flatten_ws *ws);
 tdv_status tdv_flatten_ws_save(tdv_flatten_ws *ws, const tdv_geom *geo, void **state,
                                size_t *bytes, tdv_err *err);
 
-/** Make ws's solver give the results of the saved one from the contents
+/** Make ws's solver and predictor give the results of the saved ones from the contents
  *  of the block of tdv_flatten_ws_save (which the caller may overwrite
  *  with the block of another workspace of the same sizes, e.g. from a
  *  checkpoint): allocates the handle through geo and rebuilds the saved
  *  hierarchy (tdv_geom spd_restore), so a resumed run flattens to the same
- *  bits.  Errors: TDV_EINVAL (no block, sizes not ws's, a table without
- *  spd_restore), TDV_ENOMEM and those of spd_restore.  Cost: one build. */
+ *  bits.  Errors: TDV_EINVAL (no block, sizes not ws's, a predictor flag
+ *  not 0 or 1, a table without spd_restore), TDV_ENOMEM and those of spd_restore.  Cost: one build. */
 tdv_status tdv_flatten_ws_restore(tdv_flatten_ws *ws, const tdv_geom *geo, tdv_err *err);
 
 /** The target of a boundary edge, which has one face. */
@@ -150,7 +158,13 @@ tdv_status tdv_flatten_energy(const tdv_mesh *m, const double *lbar,
                               tdv_err *err);
 
 /** Minimise E over the positions of m, warm-started from them, and write
- *  the minimiser into m->x, m->y.  Each iteration solves, from dx = 0,
+ *  the minimiser into m->x, m->y.  With opt->predict, and after a
+ *  successful solve with ws, the start is instead the positions moved by
+ *  that solve's displacement (its minimiser less its positions on entry),
+ *  when E is lower there and the positions are not converged already: a
+ *  time step moves the minimiser by about the last step's motion, so the
+ *  first Newton step starts about ten times closer (docs/solver.md).  Each
+ *  iteration solves, from dx = 0,
  *      (H + lambda I) dx = -g   (solver multigrid: geo->spd_solve, H the
  *                                Hessian, to the relative residual that the
  *                                convergence needs, at most opt->forcing),

@@ -74,6 +74,10 @@ struct tdv_flatten_ws {
   double *x, *y;      /* iterate [nv] */
   double *tx, *ty;    /* trial point [nv] */
   double *xy;         /* iterate interleaved [ncol], for the multigrid */
+  /* The predictor: the displacement [ncol] (interleaved) of the last
+   * successful solve, valid when moved. */
+  double *motion;
+  int moved;
   /* The Hessian in block CSR (2x2 blocks): block row v holds v and its
    * neighbours in ascending order, blocks blk[v] .. blk[v+1]-1. */
   tdv_idx *blk;       /* [nv + 1] */
@@ -94,9 +98,10 @@ struct tdv_flatten_ws {
   tdv_spd *spd;
   tdv_spd *(*spd_alloc)(tdv_err *err);
   void (*spd_free)(tdv_spd *s);
-  /* The handle's saved state (tdv_flatten_ws_save), allocated at the first
-   * save: tdv_spd_state, vals[4 nb], xy[2 nv], row_ptr[nv + 1], cols[nb],
-   * nb = nv + 2 ne (the blocks of every Hessian of the mesh). */
+  /* The saved state (tdv_flatten_ws_save), allocated at the first save:
+   * tdv_spd_state, vals[4 nb], xy[2 nv], motion[2 nv], moved (one double),
+   * row_ptr[nv + 1], cols[nb], nb = nv + 2 ne (the blocks of every Hessian
+   * of the mesh). */
   unsigned char *saved;
 };
 
@@ -113,6 +118,7 @@ tdv_flatten_opts tdv_flatten_opts_default(void) {
   o.solver = TDV_FLATTEN_MULTIGRID;
   o.forcing = FLATTEN_FORCING;
   o.cg_max_iter = FLATTEN_CG_MAX_ITER;
+  o.predict = 1;
   return o;
 }
 
@@ -134,6 +140,7 @@ tdv_status tdv_flatten_opts_check(const tdv_flatten_opts *o, tdv_err *err) {
                       o->solver == TDV_FLATTEN_CHOLESKY, solver);
   FLATTEN_REQUIRE(o->forcing > 0 && o->forcing < 1, forcing);
   FLATTEN_REQUIRE(o->cg_max_iter >= 1, cg_max_iter);
+  FLATTEN_REQUIRE(o->predict == 0 || o->predict == 1, predict);
 #undef FLATTEN_REQUIRE
   return TDV_OK;
 }
@@ -145,7 +152,7 @@ void tdv_flatten_ws_free(tdv_flatten_ws *ws) {
     void *buf[] = {ws->r,   ws->rt,  ws->g,     ws->gt,    ws->rhs,   ws->dx,
                    ws->x,   ws->y,   ws->tx,    ws->ty,    ws->xy,    ws->blk,
                    ws->nbr, ws->tag, ws->slot,  ws->dslot, ws->vals,  ws->trows,
-                   ws->tcols, ws->tvals, ws->tb, ws->saved};
+                   ws->tcols, ws->tvals, ws->tb, ws->saved, ws->motion};
     for (size_t i = 0; i < sizeof buf / sizeof buf[0]; i++) free(buf[i]);
   }
   free(ws);
@@ -183,6 +190,7 @@ tdv_flatten_ws *tdv_flatten_ws_alloc(tdv_idx nv, tdv_idx ne, tdv_idx nf,
       !(ws->tx = tdvi_calloc(n, sizeof(double), "flatten x", err)) ||
       !(ws->ty = tdvi_calloc(n, sizeof(double), "flatten y", err)) ||
       !(ws->xy = tdvi_calloc(nc, sizeof(double), "flatten xy", err)) ||
+      !(ws->motion = tdvi_calloc(nc, sizeof(double), "flatten motion", err)) ||
       !(ws->blk = tdvi_calloc(n + 1, sizeof(tdv_idx), "flatten blocks", err)) ||
       !(ws->nbr = tdvi_calloc(nb, sizeof(tdv_idx), "flatten blocks", err)) ||
       !(ws->tag = tdvi_calloc(nb, sizeof(tdv_idx), "flatten blocks", err)) ||
@@ -684,6 +692,34 @@ static void swap_ptr(double **a, double **b) {
   *b = t;
 }
 
+/* The predictor: the iterate (ws->x, y; r, g, *E, *bad from evaluate)
+ * moves to the positions plus the last solve's displacement when E is
+ * finite and lower there (or the iterate has a zero-length edge).
+ * Between time steps the targets move by about what they moved in the
+ * step before, so the minimiser does too: on the default scene the start's
+ * max |grad| falls from ~0.1 Lbar (most of it the gauge's rescaling, which
+ * every flattening undoes) to ~1e-2 Lbar, one Newton solve of 3-4 fewer
+ * (docs/solver.md).  Higher-order extrapolation does not help: at the
+ * reference's relaxation (e^-2 per step) the motion's step-to-step change
+ * is not smooth. */
+static void predicted_start(const tdv_mesh *m, const double *lbar, const tdv_flatten_opts *o,
+                            tdv_flatten_ws *ws, tdv_idx *bad, double *E) {
+  double Et;
+  for (tdv_idx v = 0; v < ws->nv; v++) {
+    ws->tx[v] = ws->x[v] + ws->motion[2 * v];
+    ws->ty[v] = ws->y[v] + ws->motion[2 * v + 1];
+  }
+  if (evaluate(m, ws->tx, ws->ty, lbar, o, ws, ws->rt, ws->gt, &Et) != TDV_NONE ||
+      !isfinite(Et) || (*bad == TDV_NONE && !(Et < *E)))
+    return;
+  swap_ptr(&ws->x, &ws->tx);
+  swap_ptr(&ws->y, &ws->ty);
+  swap_ptr(&ws->r, &ws->rt);
+  swap_ptr(&ws->g, &ws->gt);
+  *E = Et;
+  *bad = TDV_NONE;
+}
+
 tdv_status tdv_flatten_solve(tdv_mesh *m, const double *lbar,
                              const tdv_geom *geo, const tdv_flatten_opts *o,
                              tdv_flatten_ws *ws, tdv_flatten_report *rep,
@@ -701,7 +737,11 @@ tdv_status tdv_flatten_solve(tdv_mesh *m, const double *lbar,
   memcpy(ws->y, m->y, (size_t)m->nv * sizeof *ws->y);
   for (tdv_idx v = 0; v < m->nv; v++)
     xmax = fmax(xmax, fmax(fabs(m->x[v]), fabs(m->y[v])));
-  if ((bad = evaluate(m, ws->x, ws->y, lbar, o, ws, ws->r, ws->g, &E)) != TDV_NONE)
+  target = o->gtol * Lbar;
+  bad = evaluate(m, ws->x, ws->y, lbar, o, ws, ws->r, ws->g, &E);
+  if (o->predict && ws->moved && (bad != TDV_NONE || max_abs(ws->g, ws->ncol) > target))
+    predicted_start(m, lbar, o, ws, &bad, &E);
+  if (bad != TDV_NONE)
     return TDV_FAIL(err, TDV_EDEGEN, "flatten: edge %d has zero length", (int)bad);
   /* The topology is the mesh's, fixed during the call: one pattern; and
    * the points of the multigrid's grids when it builds them. */
@@ -713,7 +753,6 @@ tdv_status tdv_flatten_solve(tdv_mesh *m, const double *lbar,
     }
   }
   gmax = max_abs(ws->g, ws->ncol);
-  target = o->gtol * Lbar;
   lambda = o->damping;
   done = gmax <= target;
   while (!done && it < o->max_iter) {
@@ -760,6 +799,11 @@ tdv_status tdv_flatten_solve(tdv_mesh *m, const double *lbar,
     return TDV_FAIL(err, TDV_ENOCONV, "flatten: no convergence after %d solves: "
                     "max |grad| %.3g > %.3g, rms edge residual %.3g", it, gmax,
                     target, fin.rms_edge);
+  for (tdv_idx v = 0; v < m->nv; v++) {
+    ws->motion[2 * v] = ws->x[v] - m->x[v];
+    ws->motion[2 * v + 1] = ws->y[v] - m->y[v];
+  }
+  ws->moved = 1;
   memcpy(m->x, ws->x, (size_t)m->nv * sizeof *m->x);
   memcpy(m->y, ws->y, (size_t)m->nv * sizeof *m->y);
   return TDV_OK;
@@ -769,15 +813,16 @@ tdv_status tdv_flatten_solve(tdv_mesh *m, const double *lbar,
 
 /* The layout of ws->saved (see the struct); returns its size in bytes. */
 static size_t saved_layout(const tdv_flatten_ws *ws, double **vals, double **xy,
-                           int32_t **ptr, int32_t **cols) {
+                           double **motion, int32_t **ptr, int32_t **cols) {
   const size_t nb = (size_t)ws->nv + 2 * (size_t)ws->ne, nv = (size_t)ws->nv;
   if (ws->saved) {
     *vals = (double *)(void *)(ws->saved + sizeof(tdv_spd_state));
     *xy = *vals + 4 * nb;
-    *ptr = (int32_t *)(void *)(*xy + 2 * nv);
+    *motion = *xy + 2 * nv; /* then moved, one double */
+    *ptr = (int32_t *)(void *)(*motion + 2 * nv + 1);
     *cols = *ptr + nv + 1;
   }
-  return sizeof(tdv_spd_state) + (4 * nb + 2 * nv) * sizeof(double) +
+  return sizeof(tdv_spd_state) + (4 * nb + 4 * nv + 1) * sizeof(double) +
          (nv + 1 + nb) * sizeof(int32_t);
 }
 
@@ -790,16 +835,18 @@ static int state_fits(const tdv_flatten_ws *ws, const tdv_spd_state *st) {
 tdv_status tdv_flatten_ws_save(tdv_flatten_ws *ws, const tdv_geom *geo, void **state,
                                size_t *bytes, tdv_err *err) {
   tdv_spd_state st = {0, 0, 0, 0, -1.0, 1, 0};
-  double *vals = NULL, *xy = NULL;
+  double *vals = NULL, *xy = NULL, *motion = NULL;
   int32_t *ptr = NULL, *cols = NULL;
   size_t n;
   tdv_status s = TDV_OK;
   if (!ws || !state || !bytes) return TDV_FAIL(err, TDV_EINVAL, "flatten: NULL argument");
-  n = saved_layout(ws, &vals, &xy, &ptr, &cols);
+  n = saved_layout(ws, &vals, &xy, &motion, &ptr, &cols);
   if (!ws->saved) {
     if (!(ws->saved = tdvi_calloc(n, 1, "flatten solver state", err))) return TDV_ENOMEM;
-    (void)saved_layout(ws, &vals, &xy, &ptr, &cols);
+    (void)saved_layout(ws, &vals, &xy, &motion, &ptr, &cols);
   }
+  memcpy(motion, ws->motion, 2 * (size_t)ws->nv * sizeof *motion);
+  motion[2 * ws->nv] = ws->moved;
   if (ws->spd) {
     if (!geo || !geo->spd_save)
       return TDV_FAIL(err, TDV_EINVAL, "flatten: geometry table cannot save the solver");
@@ -818,12 +865,17 @@ tdv_status tdv_flatten_ws_save(tdv_flatten_ws *ws, const tdv_geom *geo, void **s
 
 tdv_status tdv_flatten_ws_restore(tdv_flatten_ws *ws, const tdv_geom *geo, tdv_err *err) {
   tdv_spd_state st;
-  double *vals, *xy;
+  double *vals, *xy, *motion;
   int32_t *ptr, *cols;
   tdv_status s;
   if (!ws || !ws->saved)
     return TDV_FAIL(err, TDV_EINVAL, "flatten: no saved solver state to restore");
-  (void)saved_layout(ws, &vals, &xy, &ptr, &cols);
+  (void)saved_layout(ws, &vals, &xy, &motion, &ptr, &cols);
+  if (!(motion[2 * ws->nv] == 0 || motion[2 * ws->nv] == 1))
+    return TDV_FAIL(err, TDV_EINVAL, "flatten: saved predictor flag %g is not 0 or 1",
+                    motion[2 * ws->nv]);
+  memcpy(ws->motion, motion, 2 * (size_t)ws->nv * sizeof *motion);
+  ws->moved = motion[2 * ws->nv] == 1;
   memcpy(&st, ws->saved, sizeof st);
   if (st.np == 0 && st.setups == 0) return TDV_OK; /* never solved: nothing to rebuild */
   if (!state_fits(ws, &st))
