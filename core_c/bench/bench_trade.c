@@ -39,6 +39,7 @@ const char *const tdv_bench_trade_knob[TRADE_NKNOBS] = {"run.dt", "flatten.gtol"
                                                         "flatten.relax"};
 static const int knob_nvalues[NKNOBS] = {4, 4, 4, 2};
 #define NDT ((int)(sizeof dt_values / sizeof dt_values[0]))
+_Static_assert(NDT == TRADE_NDT, "the dt sweep has TRADE_NDT values");
 
 const char *const tdv_bench_trade_quantity[TRADE_NQ] = {"q", "N", "aspect_ratio", "elongation",
                                                         "t1_total"};
@@ -340,6 +341,50 @@ static int order_and_spread(trade_state *st) {
   return 0;
 }
 
+/* The seeds' runs at every dt of the sweep (the scene's other keys), and
+   the dt error of their mean (trade_seed_error). */
+static int seeds_per_dt(trade_state *st) {
+  int j, i, q, k, idx[TRADE_NDT][SEEDS_FULL];
+  const int n = st->nseeds, ref = NDT - 1;
+  for (j = 0; j < NDT; j++)
+    for (i = 0; i < n; i++) {
+      trade_setting s = with_knob(st->base, K_DT, j, st->finite_relax);
+      idx[j][i] = get_run(st, &s, st->scene.seed + i, TRADE_GROUP_SEEDS, 0);
+      if (idx[j][i] < 0) return 1;
+    }
+  for (q = 0; q < TRADE_NQ; q++)
+    for (j = 0; j < NDT; j++) {
+      trade_seed_error *e = &st->seed_error[q][j];
+      int found = 0;
+      memset(e, 0, sizeof *e);
+      e->dt = dt_values[j];
+      for (k = 0; k < st->nsamples; k++) {
+        double mref = 0, md = 0, mad = 0, var = 0;
+        for (i = 0; i < n; i++) {
+          const double xr = st->runs[idx[ref][i]].x[k * TRADE_NQ + q];
+          const double d = st->runs[idx[j][i]].x[k * TRADE_NQ + q] - xr;
+          mref += xr / n;
+          md += d / n;
+          mad += fabs(d) / n;
+        }
+        if (mref == 0) continue;
+        for (i = 0; i < n; i++) {
+          const double d = st->runs[idx[j][i]].x[k * TRADE_NQ + q] -
+                           st->runs[idx[ref][i]].x[k * TRADE_NQ + q] - md;
+          var += d * d / (n - 1);
+        }
+        e->err_single = fmax(e->err_single, mad / fabs(mref));
+        if (!found || fabs(md) / fabs(mref) > e->err_of_mean) {
+          found = 1;
+          e->t_worst = (k + 1) * SAMPLE_TAU;
+          e->err_of_mean = fabs(md) / fabs(mref);
+          e->standard_error = sqrt(var / n) / fabs(mref);
+        }
+      }
+    }
+  return 0;
+}
+
 static void write_keys(FILE *f, const trade_setting *s) {
   fprintf(f, ",%.15g,%.15g,%s,%s,%.15g\n", s->dt, s->gtol,
           s->predicates == TDV_PREDICATES_EXACT ? "exact" : "naive",
@@ -374,6 +419,19 @@ static int write_csvs(const trade_state *st, const char *outdir) {
     fprintf(f, "%s,%.4g,%.4g,%.3g,%d,%.4g,%.4g,%.3g\n", tdv_bench_trade_quantity[q], o->p, o->c,
             o->rms, o->points, o->err_scene_dt, o->spread, o->err_scene_dt / o->spread);
   }
+  if (fclose(f) != 0) goto fail;
+  snprintf(path, sizeof path, "%s/trade_seeds.csv", outdir);
+  if (!(f = fopen(path, "w"))) goto fail;
+  fprintf(f,
+          "quantity,run.dt,seeds,t_worst,err_of_mean,standard_error,err_over_standard_error,"
+          "err_single\n");
+  for (q = 0; q < TRADE_NQ; q++)
+    for (i = 0; i < NDT; i++) {
+      const trade_seed_error *e = &st->seed_error[q][i];
+      fprintf(f, "%s,%.15g,%d,%.3g,%.4g,%.4g,%.3g,%.4g\n", tdv_bench_trade_quantity[q], e->dt,
+              st->nseeds, e->t_worst, e->err_of_mean, e->standard_error,
+              e->err_of_mean > 0 ? e->err_of_mean / e->standard_error : 0.0, e->err_single);
+    }
   if (fclose(f) != 0) goto fail;
   return 0;
 fail:
@@ -432,7 +490,7 @@ int tdv_bench_trade(const char *outdir, const char *scene_path, int quick) {
   if (add_row(st, "reference", "finest",
               get_run(st, &ref, st->scene.seed, TRADE_GROUP_REFERENCE, 1)))
     goto done;
-  if (sweep(st) || order_and_spread(st) || write_csvs(st, outdir)) goto done;
+  if (sweep(st) || order_and_spread(st) || seeds_per_dt(st) || write_csvs(st, outdir)) goto done;
   rc = tdv_bench_trade_report(st, outdir);
 done:
   for (i = 0; i < st->nruns; i++) {

@@ -18,6 +18,11 @@
  *  - trade_order.csv, one row per quantity: the order p and coefficient C
  *    of err(dt) = C (dt^p - dt_ref^p) fitted on the dt sweep, the error at
  *    the scene's dt and the relative spread between seeds at that dt;
+ *  - trade_seeds.csv, one row per quantity and dt of the sweep: the dt
+ *    error of the mean over the seeds against their mean at the sweep's
+ *    least dt, its standard error and their ratio, and a single
+ *    trajectory's typical error (trade_seed_error in
+ *    bench_trade_internal.h), at the scene's other keys;
  *  - trade.png: log10 err_aspect_ratio against log10 cpu_s, one marker per
  *    distinct setting, the Pareto front drawn;
  *  - trade.md: the tables, the cheapest settings within 1 % and 0.1 % in

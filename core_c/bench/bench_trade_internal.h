@@ -35,7 +35,9 @@ enum {
 /* The least order tdv_bench_trade_fit scans (its header says why). */
 #define TRADE_FIT_P_MIN 0.05
 
-#define TRADE_MAX_RUNS 64
+#define TRADE_MAX_RUNS 80
+/* The values of the dt sweep. */
+#define TRADE_NDT 4
 #define TRADE_MAX_ROWS 64
 
 /* The keys a setting sets on the scene. */
@@ -72,6 +74,18 @@ typedef struct trade_order {
   double err_scene_dt, spread;
 } trade_order;
 
+/* The dt error of the mean over seeds of one quantity at one dt, against
+   the mean over the same seeds at the sweep's least dt (the scene's other
+   keys): with d_i(t) = x_i(t) - x_i,ref(t) for seed i and m_ref(t) the
+   reference mean, at the sample time t* of the largest |mean_i d_i| /
+   |m_ref|: err_of_mean = that, standard_error = sd_i(d_i) / sqrt(n) /
+   |m_ref| (paired seeds), and err_single = the largest over the times of
+   mean_i |d_i| / |m_ref|, a single trajectory's typical error; err_of_mean
+   <= err_single always (|mean d| <= mean |d|). */
+typedef struct trade_seed_error {
+  double dt, t_worst, err_of_mean, standard_error, err_single;
+} trade_seed_error;
+
 typedef struct trade_state {
   const char *scene_path;
   tdv_scene scene; /* resolved; quick: shortened */
@@ -85,6 +99,7 @@ typedef struct trade_state {
   trade_row rows[TRADE_MAX_ROWS];
   int nrows;
   trade_order order[TRADE_NQ];
+  trade_seed_error seed_error[TRADE_NQ][TRADE_NDT];
 } trade_state;
 
 /** trade.png and trade.md of a finished trade.  0, or 1 after printing. */

@@ -204,6 +204,26 @@ static int write_md(const trade_state *st, const char *outdir) {
     fprintf(out, "; at the scene's dt the error is %.3g times the spread between seeds.\n",
             o->err_scene_dt / o->spread);
   }
+  fprintf(out,
+          "\nThe dt error of the mean over the same %d seeds (the scene's other keys), "
+          "against their mean at dt = %g: err_of_mean at the sample time t_worst where it "
+          "is largest, its standard error (paired seeds) there, and err_single, the "
+          "largest over the times of the mean over seeds of |x - x_ref| / |mean x_ref|, "
+          "a single trajectory's error.\n",
+          st->nseeds, st->seed_error[0][TRADE_NDT - 1].dt);
+  tdv_bench_md_table(out, outdir, "trade_seeds.csv", "The mean over seeds in dt");
+  fprintf(out, "\n");
+  for (q = 0; q < TRADE_NQ; q++) {
+    int j;
+    fprintf(out, "- %s: the mean's error", tdv_bench_trade_quantity[q]);
+    for (j = 0; j < TRADE_NDT - 1; j++) {
+      const trade_seed_error *e = &st->seed_error[q][j];
+      fprintf(out, "%s at dt %g %.2g +- %.2g (%.2g standard errors; one trajectory %.2g)",
+              j ? "," : "", e->dt, e->err_of_mean, e->standard_error,
+              e->err_of_mean > 0 ? e->err_of_mean / e->standard_error : 0.0, e->err_single);
+    }
+    fprintf(out, ".\n");
+  }
   fprintf(out, "\n![error against cost](trade.png)\n");
   if (fclose(out) != 0) {
     fprintf(stderr, "tdv bench: cannot write %s\n", path);

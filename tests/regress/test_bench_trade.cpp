@@ -1,8 +1,8 @@
 // The speed/accuracy trade of `tdv bench --trade` (core_c/bench/bench_trade.c):
 // the order fit and the Pareto front on inputs with known answers, then one
 // quick trade of a small lattice: trade.csv has exactly its columns, the
-// finest setting's error against itself is 0, and the errors fall with dt at
-// the order fitted to them.  Nothing about time is asserted beyond "a
+// finest setting's error against itself is 0, the errors fall with dt at
+// the order fitted to them, and trade_seeds.csv compares the seeds' means.  Nothing about time is asserted beyond "a
 // positive finite CPU time was written".
 #include <catch2/catch.hpp>
 
@@ -129,6 +129,32 @@ TEST_CASE("tdv bench --trade --quick: columns, zero self-error, errors fall with
         "quantity,order,coefficient,rms_log_residual,points,err_at_scene_dt,"
         "seed_spread,err_over_spread");
   CHECK(o.rows.size() == 5);
+  // The mean over the quick trade's 3 seeds at each dt against their mean
+  // at the least dt: that dt's rows are exactly 0 (the same runs); every
+  // error of the mean is at most a single trajectory's (|mean d| <=
+  // mean |d| at every sample time, the same denominator), which rounding to
+  // four digits keeps; the coarsest dt moves the mean aspect_ratio.
+  const tdvt::csv_text sd = tdvt::read_csv_text(dir + "/trade_seeds.csv");
+  CHECK(sd.header ==
+        "quantity,run.dt,seeds,t_worst,err_of_mean,standard_error,err_over_standard_error,"
+        "err_single");
+  REQUIRE(sd.rows.size() == 5 * 4);
+  for (const auto &r : sd.rows) {
+    INFO(r[0] << " dt " << r[1]);
+    REQUIRE(r.size() == 8);
+    CHECK(number(r[2]) == 3);
+    const double err = number(r[4]), se = number(r[5]), single = number(r[7]);
+    CHECK(std::isfinite(se));
+    CHECK(se >= 0);
+    CHECK(err <= single);
+    if (r[1] == "0.00125") {
+      for (int k = 4; k < 8; k++) CHECK(number(r[k]) == 0);
+    } else {
+      CHECK(number(r[3]) > 0);
+      CHECK(number(r[3]) <= 0.5 + 1e-12);
+    }
+    if (r[0] == "aspect_ratio" && r[1] == "0.01") CHECK(err > 0);
+  }
   const std::string png = tdvt::slurp(dir + "/trade.png");
   REQUIRE(png.size() > 8);
   CHECK(png.substr(1, 3) == "PNG");
