@@ -4,7 +4,8 @@
  * multigrid-preconditioned CG (tdvcg_spd_lib, contract in tdvcg.h):
  * Eigen's ConjugateGradient with an IncompleteCholesky preconditioner,
  * Eigen's SimplicialLDLT and SuiteSparse CHOLMOD's supernodal LLT through
- * Eigen's CholmodSupport.  Each handle keeps its symbolic analysis (the
+ * Eigen's CholmodSupport; the LDLT is also the elastic model's solver
+ * (through the core's geometry table).  Each handle keeps its symbolic analysis (the
  * fill-reducing ordering and the structure of the factor) and redoes it
  * only when the sparsity pattern changes (the flattening's T1 flips change
  * a few rows in most time steps); the numeric factorisation is redone at
@@ -171,6 +172,10 @@ tdvcg_status tdvcg_spd_lib_solve(tdvcg_spd_lib *s, int32_t np, const int32_t *ro
         if (!s->ldlt) s->ldlt.reset(new Ldlt);
         st = factorise(*s->ldlt, s->K, !same, err);
         if (st != TDVCG_OK) return st;
+        /* LDLT factorises an indefinite K too: a pivot <= 0 says it is not
+           positive definite */
+        if (!(s->ldlt->vectorD().array() > 0).all())
+          return tdvcg_fail(err, TDVCG_EDEGENERATE, "spd_lib: LDLT pivot <= 0 (not SPD)");
         out = s->ldlt->solve(bv);
         break;
       default:

@@ -123,6 +123,27 @@ static tdv_status spd_restore(tdv_spd *s, const tdv_spd_state *state, const int3
                      &be, err);
 }
 
+/* tdv_ldlt is the bridge's tdvcg_spd_lib of the LDLT method, converted
+ * back only here. */
+static tdv_ldlt *ldlt_alloc(tdv_err *err) {
+  tdvcg_error be = {TDVCG_OK, ""};
+  tdvcg_spd_lib *s = tdvcg_spd_lib_alloc(TDVCG_SPD_LIB_LDLT, &be);
+  if (!s) from_bridge(be.code, &be, err);
+  return (tdv_ldlt *)(void *)s;
+}
+
+static void ldlt_free(tdv_ldlt *s) { tdvcg_spd_lib_free((tdvcg_spd_lib *)(void *)s); }
+
+static tdv_status ldlt_solve(tdv_ldlt *s, int32_t np, const int32_t *row_ptr,
+                             const int32_t *cols, const double *vals, const double *b,
+                             double *x, tdv_err *err) {
+  tdvcg_error be = {TDVCG_OK, ""};
+  /* a factorisation reads neither the tolerance nor the iteration limit */
+  return from_bridge(tdvcg_spd_lib_solve((tdvcg_spd_lib *)(void *)s, np, row_ptr, cols, vals,
+                                         b, x, 0.5, 0, NULL, &be),
+                     &be, err);
+}
+
 /* A mode value outside its enum selects the default (exact predicates,
  * double constructions), which g->predicates / g->constructions then name. */
 void tdv_geom_cgal(tdv_geom *g, tdv_predicates p, tdv_constructions c) {
@@ -144,4 +165,7 @@ void tdv_geom_cgal(tdv_geom *g, tdv_predicates p, tdv_constructions c) {
   g->spd_solve = spd_solve;
   g->spd_save = spd_save;
   g->spd_restore = spd_restore;
+  g->ldlt_alloc = ldlt_alloc;
+  g->ldlt_free = ldlt_free;
+  g->ldlt_solve = ldlt_solve;
 }

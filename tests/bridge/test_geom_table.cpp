@@ -31,6 +31,9 @@ TEST_CASE("geom table: every pointer filled for the four modes", "[bridge]") {
       CHECK(g.circumcenter != nullptr);
       CHECK(g.delaunay != nullptr);
       CHECK(g.lsq_solve != nullptr);
+      CHECK(g.ldlt_alloc != nullptr);
+      CHECK(g.ldlt_free != nullptr);
+      CHECK(g.ldlt_solve != nullptr);
       // Every mode agrees where double arithmetic is exact.
       const double a[2] = {0, 0}, b[2] = {1, 0}, c2[2] = {0, 1}, d[2] = {0.25, 0.25};
       CHECK(g.orient2d(a, b, c2) == 1);
@@ -109,4 +112,32 @@ TEST_CASE("geom table: bridge status codes map to core codes with the message",
     REQUIRE(g.lsq_solve(1, 2, 2, rows, cols, vals, b, 1.0, x, nullptr) == TDV_OK);
     CHECK(x[0] == Approx(2.0 / 3.0));  // 2 / (2 + d), d = 1
   }
+}
+
+TEST_CASE("geom table: the LDLT solves an SPD block system and refuses an indefinite one",
+          "[bridge]") {
+  // Two points, blocks (xx, xy, yx, yy): the diagonal blocks 2 I, the
+  // coupling -I, so x and y each see [[2, -1], [-1, 2]] (eigenvalues 1, 3).
+  // b = (1, 0, 1, 3) interleaved: x = (1, 1) and y = (1, 2) solve it
+  // (2 - 1 = 1, -1 + 2 = 1; 2 - 2 = 0, -1 + 4 = 3).
+  const tdv_geom g = table(TDV_PREDICATES_EXACT, TDV_CONSTRUCTIONS_DOUBLE);
+  const int32_t ptr[3] = {0, 2, 4}, cols[4] = {0, 1, 0, 1};
+  const double spd[16] = {2, 0, 0, 2, -1, 0, 0, -1, -1, 0, 0, -1, 2, 0, 0, 2};
+  const double b[4] = {1, 0, 1, 3};
+  tdv_err err{};
+  tdv_ldlt *h = g.ldlt_alloc(&err);
+  REQUIRE(h);
+  double x[4] = {0, 0, 0, 0};
+  REQUIRE(g.ldlt_solve(h, 2, ptr, cols, spd, b, x, &err) == TDV_OK);
+  const double want[4] = {1, 1, 1, 2};
+  for (int k = 0; k < 4; k++) CHECK(x[k] == Approx(want[k]).margin(1e-15));
+  // Coupling -2 I: [[1, -2], [-2, 1]] has the eigenvalue -1.  The LDLT
+  // factorises it (pivots 1, -3) but says it is not positive definite.
+  const double indefinite[16] = {1, 0, 0, 1, -2, 0, 0, -2, -2, 0, 0, -2, 1, 0, 0, 1};
+  double keep[4] = {7, 7, 7, 7};
+  CHECK(g.ldlt_solve(h, 2, ptr, cols, indefinite, b, keep, &err) == TDV_EDEGEN);
+  CHECK(std::string(err.msg).find("not SPD") != std::string::npos);
+  for (double v : keep) CHECK(v == 7);
+  g.ldlt_free(h);
+  g.ldlt_free(nullptr);
 }

@@ -256,10 +256,11 @@ tdvcg_status tdvcg_spd_restore(tdvcg_spd *s, const tdvcg_spd_state *state,
                                const double *vals, const double *xy,
                                tdvcg_error *err) TDVCG_NOEXCEPT;
 
-/* ------------------------------------------- library solvers (tdv bench)
+/* ------------------------------------------------------ library solvers
  * The systems of tdvcg_spd_solve solved by well-kept libraries instead of
  * the multigrid (spd_lib.cpp), so that `tdv bench` can weigh them on the
- * flattening's real matrices.  A handle keeps its symbolic analysis (the
+ * flattening's real matrices; the LDLT is also the core's factorisation of
+ * SPD systems (the elastic model's Newton steps).  A handle keeps its symbolic analysis (the
  * ordering and the factor's structure) and redoes it only when the block
  * pattern changes; the numeric factorisation is redone at every call. */
 typedef enum tdvcg_spd_lib_method {
@@ -284,7 +285,8 @@ void tdvcg_spd_lib_free(tdvcg_spd_lib *s) TDVCG_NOEXCEPT;
  *  them); the factorisations solve to round-off and set *iterations to 0.
  *  Errors (x untouched): TDVCG_EINVAL (NULL, np < 1, a malformed pattern,
  *  non-finite K, rtol not in (0, 1), max_iter < 0), TDVCG_EDEGENERATE (the
- *  factorisation failed: K not positive definite), TDVCG_ENOCONV (no
+ *  factorisation failed, or a pivot of the LDLT is <= 0: K not positive
+ *  definite), TDVCG_ENOCONV (no
  *  convergence, a non-finite result), TDVCG_ENOMEM, TDVCG_EINTERNAL. */
 tdvcg_status tdvcg_spd_lib_solve(tdvcg_spd_lib *s, int32_t np,
                                  const int32_t *row_ptr, const int32_t *cols,

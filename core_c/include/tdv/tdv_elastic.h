@@ -92,9 +92,14 @@ typedef struct tdv_elastic_report {
   int iterations;  /* damped Newton iterations (rejected steps included) */
 } tdv_elastic_report;
 
-/** Scratch memory (cell lists, residuals, Jacobian triplets, unknowns) for
- *  meshes of m's sizes, allocated once: nothing in this module allocates
- *  after it.  NULL on failure: TDV_EINVAL (NULL m), TDV_ENOMEM. */
+/** Scratch memory (cell lists, residuals, the Hessian model's blocks,
+ *  unknowns) for meshes of m's sizes, the blocks with room for m's
+ *  topology and a quarter more: the functions below allocate again
+ *  (through the core's allocator; TDV_ENOMEM) only for a topology whose
+ *  cells need more (sum over the cells of their face count squared), and
+ *  tdv_elastic_solve's first call makes the bridge's factorisation
+ *  handle (geo->ldlt_alloc; the bridge's own memory then).  NULL on
+ *  failure: TDV_EINVAL (NULL m), TDV_ENOMEM. */
 typedef struct tdv_elastic_ws tdv_elastic_ws;
 tdv_elastic_ws *tdv_elastic_ws_alloc(const tdv_mesh *m, tdv_err *err);
 
@@ -116,7 +121,8 @@ typedef struct tdv_elastic_problem {
  *  grad[2 nf] (0 for the fixed faces).  Faces of three boundary vertices
  *  enter with their r as given.  Errors: TDV_EINVAL (NULL, bad options,
  *  ws of another size), TDV_EDEGEN (no complete cell or no interior edge),
- *  TDV_ERANGE (a non-finite value, naming the face).  O(nf). */
+ *  TDV_ERANGE (a non-finite value, naming the face), TDV_ENOMEM (a
+ *  topology needing more blocks: tdv_elastic_ws_alloc).  O(nf). */
 tdv_status tdv_elastic_energy(tdv_elastic_ws *ws, const tdv_elastic_problem *p,
                               const double *r, double *E, double *grad,
                               tdv_err *err);
@@ -146,21 +152,29 @@ tdv_status tdv_elastic_hessian_apply(tdv_elastic_ws *ws, const tdv_elastic_probl
 /** Minimise E over the free cell vertices from the warm start r[2 nf],
  *  which receives the solution (the fixed faces' circumcentres by
  *  geo->circumcenter).  Damped Newton (Levenberg-Marquardt): each
- *  iteration solves (K + d I) dx = -J^T rho, K the Hessian model (J^T J
- *  and the curvature rows, tdv_elastic_hessian_apply), by geo->lsq_solve
- *  (a sparse Cholesky in the bridge), in the sum form Nc E, whose
- *  curvature per unknown does not depend on the patch size; d is relative
- *  to the model's largest diagonal entry, starts at 1e-8, and a step that
- *  lowers the energy is taken and d divided by 10 (not below 1e-11), one
- *  that does not is refused and d multiplied by 10.
+ *  iteration solves (K + d I) dx = -J^T rho in the sum form Nc E, whose
+ *  curvature per unknown does not depend on the patch size, K assembled
+ *  in block CSR and factorised by geo->ldlt_solve (the bridge's sparse
+ *  LDLT, its analysis kept while the topology stays).  K is the Newton
+ *  Hessian J^T J + sum_k rho_k d^2 rho_k (exact = 1 of
+ *  tdv_elastic_hessian_apply) while the factorisation finds K + d I
+ *  positive definite; where it does not, the iteration is spent and the
+ *  model (exact = 0) takes over until a step is ten times shorter than
+ *  the smaller of the last one and 0.1.  d is relative to K's largest
+ *  diagonal entry, starts at 1e-8, and a step that lowers the energy is
+ *  taken and d divided by 10 (not below 1e-11), one that does not is
+ *  refused and d multiplied by 10 (so is a model found not positive
+ *  definite by round-off).
  *  Converged when a step moves no vertex more than opt->tol (it is taken
  *  when it lowers the energy), or when one moving none more than
  *  100 opt->tol changes the energy by at most 1e-13 relative (stationary
  *  to round-off).  Errors: those of tdv_elastic_energy; TDV_ENOCONV after
  *  opt->max_iter iterations (r then holds the last accepted iterate) or
- *  when d exceeds 1e8 without a decrease; the codes of geo->lsq_solve
- *  and geo->circumcenter.  rep may be NULL.  Cost per iteration: one
- *  sparse factorisation of 2 x (free faces) unknowns. */
+ *  when d exceeds 1e8 without a decrease; TDV_EINVAL for a table without
+ *  the factorisation; TDV_ENOMEM (the blocks, above, or the handle); the
+ *  other codes of geo->ldlt_solve and geo->circumcenter.  rep may be
+ *  NULL.  Cost per iteration: one sparse factorisation of 2 x (free
+ *  faces) unknowns. */
 tdv_status tdv_elastic_solve(tdv_elastic_ws *ws, const tdv_elastic_problem *p,
                              const tdv_geom *geo, double *r, tdv_elastic_report *rep,
                              tdv_err *err);

@@ -30,6 +30,10 @@ typedef enum tdv_constructions {
  *  table's spd_alloc / spd_free. */
 typedef struct tdv_spd tdv_spd;
 
+/** Opaque state of a cached sparse factorisation, allocated and freed
+ *  through the table's ldlt_alloc / ldlt_free. */
+typedef struct tdv_ldlt tdv_ldlt;
+
 /** The schedule of a cached solver and the sizes of its last build (the
  *  bridge's tdvcg_spd_state, field for field; see tdvcg.h). */
 typedef struct tdv_spd_state {
@@ -110,6 +114,24 @@ typedef struct tdv_geom {
   tdv_status (*spd_restore)(tdv_spd *s, const tdv_spd_state *state,
                             const int32_t *row_ptr, const int32_t *cols,
                             const double *vals, const double *xy, tdv_err *err);
+
+  /** Cached sparse factorisation of symmetric positive definite systems
+   *  (the bridge's tdvcg_spd_lib, Eigen's SimplicialLDLT with AMD
+   *  ordering): K in spd_solve's block CSR (no points), x = K^-1 b to
+   *  round-off.  The handle keeps the symbolic analysis (ordering and the
+   *  factor's structure) while the block pattern stays the same and
+   *  refactorises the values at every call; the result is a function of
+   *  the call's K and b alone, so the handle is no state of a run.
+   *  ldlt_alloc: NULL on TDV_ENOMEM; ldlt_free: NULL is a no-op.
+   *  ldlt_solve: TDV_EINVAL for a malformed K or non-finite input,
+   *  TDV_EDEGEN when a pivot is not positive (K not positive definite),
+   *  TDV_ENOCONV for a non-finite result, TDV_ENOMEM; x untouched on
+   *  failure. */
+  tdv_ldlt *(*ldlt_alloc)(tdv_err *err);
+  void (*ldlt_free)(tdv_ldlt *s);
+  tdv_status (*ldlt_solve)(tdv_ldlt *s, int32_t np, const int32_t *row_ptr,
+                           const int32_t *cols, const double *vals,
+                           const double *b, double *x, tdv_err *err);
 } tdv_geom;
 
 /** Fill *g with the bridge's functions for the given modes.  Defined in

@@ -16,18 +16,35 @@ struct tdv_elastic_ws {
   tdv_idx *cell_start;    /* [nv+1] cell i's faces: cell_faces[cell_start[i] ..] */
   tdv_idx *cell_faces;    /* [3nf] counter-clockwise around the cell */
   tdv_idx *cell_vertex;   /* [nv] the vertex of cell i */
+  tdv_idx *cell_of;       /* [nv] the cell of a vertex; TDV_NONE: boundary */
   double *cell_weight;    /* [nv] w_c of cell i */
   tdv_idx *unknown;       /* [nf] unknown index of a face, TDV_NONE: fixed */
   tdv_idx nunknown;
   tdv_idx ninterior;      /* interior edges */
-  size_t cap_res, cap_jac, nres, njac;
+  size_t cap_res, nres;
   double *res;            /* [cap_res] residuals */
-  int32_t *rows, *cols;   /* [cap_jac] Jacobian triplets */
-  double *vals;
+  /* The model K = J^T J + B (B the curvature blocks, clipped or not) and
+     g = J^T rho of the sum form, over the unknowns: K in block CSR (both
+     triangles, 2 x 2 blocks xx, xy, yx, yy), its pattern the pairs of
+     faces of a common cell, fixed between flips. */
+  size_t cap_blk;         /* room of the block arrays: >= sum of n^2 over cells */
+  int32_t *blk_ptr;       /* [nf+1] block row u: blk_col[blk_ptr[u] ..] */
+  int32_t *blk_col;       /* [cap_blk] ascending within a row */
+  int32_t *diag_pos;      /* [nf] the block (u, u) */
+  int32_t *cell_pos;      /* [cap_blk] per cell (in order) the blocks of its
+                             faces' pairs, n x n row-major in cell order */
+  int32_t *edge_pos;      /* [4ne] interface e: blocks (f,f), (f,g), (g,f),
+                             (g,g), f = he_face[2e], g = he_face[2e+1] */
+  double *K, *Kd;         /* [4 cap_blk] the model; its damped copy */
+  double *grad;           /* [2nf] g, unknown-indexed */
+  size_t cap_local;       /* faces room of local */
+  double *local;          /* [8 cap_local] a cell's Jacobian: 4 rows x n x 2 */
   double *trial;          /* [2nf] */
   double *dx;             /* [2nf] a step, unknown-indexed */
-  double *minus_res;      /* [cap_res] */
-  signed char *row_sign;  /* [cap_res] 1; -1 for a negative-curvature row */
+  double *rhs;            /* [2nf] -g */
+  tdv_ldlt *ldlt;         /* the bridge's factorisation (its analysis cached) */
+  tdv_ldlt *(*ldlt_alloc)(tdv_err *err); /* of the table that made it */
+  void (*ldlt_free)(tdv_ldlt *s);
 };
 
 /** The faces around interior vertex v, counter-clockwise, into faces[]
