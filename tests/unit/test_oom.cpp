@@ -7,7 +7,9 @@
 // fault point.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <fstream>
+#include <memory>
 #include <functional>
 #include <string>
 #include <vector>
@@ -15,6 +17,7 @@
 extern "C" {
 #include <gsl/gsl_errno.h>
 
+#include "tdv/tdv_elastic.h"
 #include "tdv/tdv_flatten.h"
 #include "tdv/tdv_kite.h"
 #include "tdv/tdv_meanfield.h"
@@ -277,4 +280,143 @@ TEST_CASE("oom: the mean-field model, GSL's objects included", "[unit][oom]") {
           double H = 0;
           return tdv_meanfield_kite_H(1, 0.5, &H, x) == TDV_OK;
         }) == 1); // the quadrature workspace
+}
+
+namespace {
+
+// An elastic scene: the small patch with [cells] model = elastic and the
+// given extra assignments ([walls] ...).
+tdv_scene elastic_scene(int kind, const std::vector<std::string> &set) {
+  tdv_scene sc = tdv_scene_default();
+  sc.seed = 1;
+  sc.initial_kind = kind;
+  sc.nx = 8;
+  sc.ny = 6;
+  sc.shear = 0.2;
+  sc.pictures = 0;
+  tdv_err err{};
+  REQUIRE(tdv_scene_set(&sc, "cells.model=elastic", &err) == TDV_OK);
+  for (const std::string &s : set) REQUIRE(tdv_scene_set(&sc, s.c_str(), &err) == TDV_OK);
+  INFO(err.msg);
+  REQUIRE(tdv_scene_finish(&sc, &err) == TDV_OK);
+  return sc;
+}
+
+} // namespace
+
+TEST_CASE("oom: the elastic model's allocations, each failed in turn", "[unit][oom][elastic]") {
+  tdv_geom geo = tdvt::exact_geom();
+  tdvt::mesh_ptr lat = tdvt::build(tdvt::lattice(7, 6, 1.0));
+  REQUIRE(lat);
+  // the workspace: its struct, cell lists, residuals, the model's pattern,
+  // blocks and local Jacobian, the step vectors
+  CHECK(exhaust([&](tdv_err *err) {
+          tdv_elastic_ws *ws = tdv_elastic_ws_alloc(lat.get(), err);
+          tdv_elastic_ws_free(ws);
+          return ws != nullptr;
+        }) >= 15);
+  // Whole elastic simulations (the first cell-shape solve is part of
+  // tdv_sim_alloc): free, pinned and slip walls, lattice and hard disks.
+  const std::vector<std::pair<int, std::vector<std::string>>> scenes = {
+      {TDV_INITIAL_LATTICE, {}},
+      {TDV_INITIAL_HARD_DISKS, {}},
+      {TDV_INITIAL_LATTICE, {"walls.kind=pinned"}},
+      {TDV_INITIAL_LATTICE, {"walls.kind=slip_y", "walls.position=2"}}};
+  for (const auto &s : scenes) {
+    const tdv_scene sc = elastic_scene(s.first, s.second);
+    INFO("scene " << s.first << " " << (s.second.empty() ? "" : s.second[0]));
+    CHECK(exhaust([&](tdv_err *err) {
+            tdv_sim *sim = tdv_sim_alloc(&sc, &geo, err);
+            tdv_sim_free(sim);
+            return sim != nullptr;
+          }) >= 35);
+  }
+}
+
+TEST_CASE("oom: the steps of an elastic run allocate nothing in the core",
+          "[unit][oom][elastic]") {
+  // The workspace keeps a quarter more room for the model's blocks than
+  // the first topology needs; the flips of a run stay within it.  (The
+  // bridge's factorisation handle is the bridge's: tdvcg.h.)
+  tdv_geom geo = tdvt::exact_geom();
+  for (const char *walls : {"", "walls.kind=pinned"}) {
+    INFO("walls " << walls);
+    std::vector<std::string> set;
+    if (*walls) set.push_back(walls);
+    const tdv_scene sc = elastic_scene(TDV_INITIAL_LATTICE, set);
+    tdv_err err{};
+    tdvt::sim_ptr sim(tdv_sim_alloc(&sc, &geo, &err));
+    REQUIRE(sim);
+    int64_t flips = 0;
+    CHECK(count_allocations([&](tdv_err *e) {
+            tdv_sim_row row;
+            for (int k = 0; k < 60; k++) {
+              if (tdv_sim_step(sim.get(), e) != TDV_OK) return false;
+              if (tdv_sim_measure(sim.get(), &row, e) != TDV_OK) return false;
+            }
+            flips = row.t1_total;
+            return true;
+          }) == 0);
+    CHECK(flips > 0); // T1s changed the model's pattern
+  }
+}
+
+TEST_CASE("oom: an elastic topology that outgrows the workspace's blocks", "[unit][oom][elastic]") {
+  // Two triangulations of one convex octagon (vertices 1..8 on the unit
+  // circle) with one interior vertex 0, so of the same sizes (9 vertices,
+  // 16 edges, 8 faces) and one cell: in `low` vertex 0 lies inside
+  // triangle (1, 2, 5) and has three faces (sum of n^2: 9, room 9 + 9/4
+  // = 11 blocks); in `wheel` it is the centre of eight faces (64 blocks).
+  // A workspace made for `low` must grow for `wheel`, and fail cleanly
+  // when it cannot.
+  tdvt::tri_list low, wheel;
+  for (tdvt::tri_list *t : {&low, &wheel}) {
+    t->xy = {0, 0};
+    for (int j = 0; j < 8; j++) {
+      t->xy.push_back(std::cos(j * M_PI / 4));
+      t->xy.push_back(std::sin(j * M_PI / 4));
+    }
+  }
+  low.xy[0] = (low.xy[2] + low.xy[4] + low.xy[10]) / 3; // centroid of (1, 2, 5)
+  low.xy[1] = (low.xy[3] + low.xy[5] + low.xy[11]) / 3;
+  low.tri = {0, 1, 2, 0, 2, 5, 0, 5, 1, 2, 3, 4, 2, 4, 5, 5, 6, 7, 5, 7, 8, 5, 8, 1};
+  for (int j = 1; j <= 8; j++) wheel.tri.insert(wheel.tri.end(), {0, j, j % 8 + 1});
+  tdvt::mesh_ptr a = tdvt::build(low), b = tdvt::build(wheel);
+  REQUIRE(a);
+  REQUIRE(b);
+  REQUIRE((a->nv == b->nv && a->ne == b->ne && a->nf == b->nf));
+  // cell vertices: the face centroids
+  std::vector<double> r(2 * b->nf);
+  for (tdv_idx f = 0; f < b->nf; f++)
+    for (int k = 0; k < 3; k++) {
+      r[2 * f] += wheel.xy[2 * wheel.tri[3 * f + k]] / 3;
+      r[2 * f + 1] += wheel.xy[2 * wheel.tri[3 * f + k] + 1] / 3;
+    }
+  const tdv_elastic_opts opt = tdv_elastic_opts_default();
+  const tdv_elastic_problem on_wheel = {b.get(), nullptr, nullptr, &opt};
+  tdv_err err{};
+  std::unique_ptr<tdv_elastic_ws, void (*)(tdv_elastic_ws *)> ws(tdv_elastic_ws_alloc(a.get(), &err),
+                                                                  tdv_elastic_ws_free);
+  REQUIRE(ws);
+  std::vector<double> grad(2 * b->nf);
+  double E = 0;
+  // Each of the four block arrays, then none failing: they grow once (the
+  // local Jacobian's room, 32 faces, is enough).
+  for (int n = 1; n <= 4; n++) {
+    tdv_test_fail_alloc(n);
+    err = tdv_err{};
+    CHECK(tdv_elastic_energy(ws.get(), &on_wheel, r.data(), &E, grad.data(), &err) == TDV_ENOMEM);
+    tdv_test_fail_alloc(0);
+    CHECK(std::string(err.msg).find("out of memory") != std::string::npos);
+  }
+  CHECK(count_allocations([&](tdv_err *e) {
+          return tdv_elastic_energy(ws.get(), &on_wheel, r.data(), &E, grad.data(), e) == TDV_OK;
+        }) == 4);
+  CHECK(std::isfinite(E));
+  // grown: the same call allocates nothing more, nor one on `low` again
+  const tdv_elastic_problem on_low = {a.get(), nullptr, nullptr, &opt};
+  CHECK(count_allocations([&](tdv_err *e) {
+          return tdv_elastic_energy(ws.get(), &on_wheel, r.data(), &E, grad.data(), e) == TDV_OK &&
+                 tdv_elastic_energy(ws.get(), &on_low, r.data(), &E, nullptr, e) == TDV_OK;
+        }) == 0);
 }

@@ -84,9 +84,13 @@ tdv_status tdv_elastic_opts_check(const tdv_elastic_opts *o, tdv_err *err) {
   return TDV_OK;
 }
 
-/* Room for the model's blocks (a cell of n faces couples n^2 pairs) and a
-   cell's local Jacobian, with a quarter to spare for the topologies
-   flips make; reallocated only when a topology needs more. */
+/* Room for the model's blocks (a cell of n faces couples n^2 pairs), with
+   a quarter to spare for the topologies flips make, and for a cell's
+   local Jacobian, at least LOCAL_FACES faces (a cell of a disordered
+   tissue has 3 to about 12); reallocated only when a topology needs
+   more. */
+#define LOCAL_FACES 32
+
 static tdv_status reserve(tdv_elastic_ws *ws, size_t blocks, size_t faces, tdv_err *err) {
   if (blocks > ws->cap_blk) {
     const size_t cap = blocks + blocks / 4;
@@ -103,7 +107,7 @@ static tdv_status reserve(tdv_elastic_ws *ws, size_t blocks, size_t faces, tdv_e
     ws->cap_blk = cap;
   }
   if (faces > ws->cap_local) {
-    const size_t cap = faces + faces / 4;
+    const size_t cap = faces > LOCAL_FACES / 2 ? 2 * faces : LOCAL_FACES;
     free(ws->local);
     ws->cap_local = 0;
     ws->local = tdvi_calloc(8 * cap, sizeof *ws->local, "elastic model", err);
