@@ -9,7 +9,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <memory>
 #include <functional>
 #include <string>
 #include <vector>
@@ -362,61 +361,49 @@ TEST_CASE("oom: the steps of an elastic run allocate nothing in the core",
 }
 
 TEST_CASE("oom: an elastic topology that outgrows the workspace's blocks", "[unit][oom][elastic]") {
-  // Two triangulations of one convex octagon (vertices 1..8 on the unit
-  // circle) with one interior vertex 0, so of the same sizes (9 vertices,
-  // 16 edges, 8 faces) and one cell: in `low` vertex 0 lies inside
-  // triangle (1, 2, 5) and has three faces (sum of n^2: 9, room 9 + 9/4
-  // = 11 blocks); in `wheel` it is the centre of eight faces (64 blocks).
-  // A workspace made for `low` must grow for `wheel`, and fail cleanly
-  // when it cannot.
-  tdvt::tri_list low, wheel;
-  for (tdvt::tri_list *t : {&low, &wheel}) {
-    t->xy = {0, 0};
-    for (int j = 0; j < 8; j++) {
-      t->xy.push_back(std::cos(j * M_PI / 4));
-      t->xy.push_back(std::sin(j * M_PI / 4));
-    }
+  // A wheel: vertex 0 at the centre of 48 faces (0, j, j + 1), the rim on
+  // the unit circle; 49 vertices, 96 edges.  Its one cell couples
+  // 48^2 = 2304 pairs of faces, more than the 16 ne = 1536 blocks a
+  // workspace starts with, and has more than the 32 faces of its local
+  // Jacobian's room: the first energy grows the four block arrays and the
+  // local Jacobian (and fails cleanly when it cannot), the next allocates
+  // nothing.
+  const int k = 48;
+  tdvt::tri_list wheel;
+  wheel.xy = {0, 0};
+  for (int j = 0; j < k; j++) {
+    wheel.xy.push_back(std::cos(2 * M_PI * j / k));
+    wheel.xy.push_back(std::sin(2 * M_PI * j / k));
   }
-  low.xy[0] = (low.xy[2] + low.xy[4] + low.xy[10]) / 3; // centroid of (1, 2, 5)
-  low.xy[1] = (low.xy[3] + low.xy[5] + low.xy[11]) / 3;
-  low.tri = {0, 1, 2, 0, 2, 5, 0, 5, 1, 2, 3, 4, 2, 4, 5, 5, 6, 7, 5, 7, 8, 5, 8, 1};
-  for (int j = 1; j <= 8; j++) wheel.tri.insert(wheel.tri.end(), {0, j, j % 8 + 1});
-  tdvt::mesh_ptr a = tdvt::build(low), b = tdvt::build(wheel);
-  REQUIRE(a);
+  for (int j = 1; j <= k; j++) wheel.tri.insert(wheel.tri.end(), {0, j, j % k + 1});
+  tdvt::mesh_ptr b = tdvt::build(wheel);
   REQUIRE(b);
-  REQUIRE((a->nv == b->nv && a->ne == b->ne && a->nf == b->nf));
+  REQUIRE(b->ne == 2 * k);
   // cell vertices: the face centroids
   std::vector<double> r(2 * b->nf);
   for (tdv_idx f = 0; f < b->nf; f++)
-    for (int k = 0; k < 3; k++) {
-      r[2 * f] += wheel.xy[2 * wheel.tri[3 * f + k]] / 3;
-      r[2 * f + 1] += wheel.xy[2 * wheel.tri[3 * f + k] + 1] / 3;
+    for (int c = 0; c < 3; c++) {
+      r[2 * f] += wheel.xy[2 * wheel.tri[3 * f + c]] / 3;
+      r[2 * f + 1] += wheel.xy[2 * wheel.tri[3 * f + c] + 1] / 3;
     }
   const tdv_elastic_opts opt = tdv_elastic_opts_default();
-  const tdv_elastic_problem on_wheel = {b.get(), nullptr, nullptr, &opt};
-  tdv_err err{};
-  std::unique_ptr<tdv_elastic_ws, void (*)(tdv_elastic_ws *)> ws(tdv_elastic_ws_alloc(a.get(), &err),
-                                                                  tdv_elastic_ws_free);
-  REQUIRE(ws);
+  const tdv_elastic_problem p = {b.get(), nullptr, nullptr, &opt};
   std::vector<double> grad(2 * b->nf);
   double E = 0;
-  // Each of the four block arrays, then none failing: they grow once (the
-  // local Jacobian's room, 32 faces, is enough).
-  for (int n = 1; n <= 4; n++) {
-    tdv_test_fail_alloc(n);
-    err = tdv_err{};
-    CHECK(tdv_elastic_energy(ws.get(), &on_wheel, r.data(), &E, grad.data(), &err) == TDV_ENOMEM);
-    tdv_test_fail_alloc(0);
-    CHECK(std::string(err.msg).find("out of memory") != std::string::npos);
-  }
-  CHECK(count_allocations([&](tdv_err *e) {
-          return tdv_elastic_energy(ws.get(), &on_wheel, r.data(), &E, grad.data(), e) == TDV_OK;
-        }) == 4);
+  auto energy = [&](tdv_err *e) {
+    tdv_elastic_ws *ws = tdv_elastic_ws_alloc(b.get(), e);
+    const bool ok = ws && tdv_elastic_energy(ws, &p, r.data(), &E, grad.data(), e) == TDV_OK &&
+                    tdv_elastic_energy(ws, &p, r.data(), &E, grad.data(), e) == TDV_OK;
+    tdv_elastic_ws_free(ws);
+    return ok;
+  };
+  const int made = count_allocations([&](tdv_err *e) {
+    tdv_elastic_ws *w = tdv_elastic_ws_alloc(b.get(), e);
+    tdv_elastic_ws_free(w);
+    return w != nullptr;
+  });
+  // the workspace, the growth (five arrays), nothing for the second call;
+  // each failed in turn
+  CHECK(exhaust(energy) == made + 5);
   CHECK(std::isfinite(E));
-  // grown: the same call allocates nothing more, nor one on `low` again
-  const tdv_elastic_problem on_low = {a.get(), nullptr, nullptr, &opt};
-  CHECK(count_allocations([&](tdv_err *e) {
-          return tdv_elastic_energy(ws.get(), &on_wheel, r.data(), &E, grad.data(), e) == TDV_OK &&
-                 tdv_elastic_energy(ws.get(), &on_low, r.data(), &E, nullptr, e) == TDV_OK;
-        }) == 0);
 }

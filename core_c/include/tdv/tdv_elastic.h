@@ -93,10 +93,11 @@ typedef struct tdv_elastic_report {
 } tdv_elastic_report;
 
 /** Scratch memory (cell lists, residuals, the Hessian model's blocks,
- *  unknowns) for meshes of m's sizes, the blocks with room for m's
- *  topology and a quarter more: the functions below allocate again
- *  (through the core's allocator; TDV_ENOMEM) only for a topology whose
- *  cells need more (sum over the cells of their face count squared), and
+ *  unknowns) for meshes of m's sizes (its topology is not read), the
+ *  blocks with room for 16 ne (the sum over the cells of their face count
+ *  squared, about 12.5 ne in a tissue): the functions below allocate
+ *  again (through the core's allocator; TDV_ENOMEM) only for a topology
+ *  whose cells need more, or a cell of more than 32 faces, and
  *  tdv_elastic_solve's first call makes the bridge's factorisation
  *  handle (geo->ldlt_alloc; the bridge's own memory then).  NULL on
  *  failure: TDV_EINVAL (NULL m), TDV_ENOMEM. */

@@ -84,11 +84,15 @@ tdv_status tdv_elastic_opts_check(const tdv_elastic_opts *o, tdv_err *err) {
   return TDV_OK;
 }
 
-/* Room for the model's blocks (a cell of n faces couples n^2 pairs), with
-   a quarter to spare for the topologies flips make, and for a cell's
-   local Jacobian, at least LOCAL_FACES faces (a cell of a disordered
-   tissue has 3 to about 12); reallocated only when a topology needs
-   more. */
+/* Room for the model's blocks and a cell's local Jacobian, from the mesh
+   sizes alone (a workspace may be made before its mesh holds a topology:
+   a resumed run).  A cell of n faces couples n^2 pairs, and the sum of
+   n^2 over the cells is at most the sum of the squared valences, which is
+   2 ne times the valence-weighted mean valence: about 6.2 in a tissue,
+   room up to 8 with BLOCKS_PER_EDGE.  The local Jacobian: LOCAL_FACES
+   faces (a cell of a disordered tissue has 3 to about 12).  Reallocated,
+   with a quarter to spare, only when a topology needs more. */
+#define BLOCKS_PER_EDGE 16
 #define LOCAL_FACES 32
 
 static tdv_status reserve(tdv_elastic_ws *ws, size_t blocks, size_t faces, tdv_err *err) {
@@ -107,7 +111,7 @@ static tdv_status reserve(tdv_elastic_ws *ws, size_t blocks, size_t faces, tdv_e
     ws->cap_blk = cap;
   }
   if (faces > ws->cap_local) {
-    const size_t cap = faces > LOCAL_FACES / 2 ? 2 * faces : LOCAL_FACES;
+    const size_t cap = faces + faces / 4;
     free(ws->local);
     ws->cap_local = 0;
     ws->local = tdvi_calloc(8 * cap, sizeof *ws->local, "elastic model", err);
@@ -141,7 +145,7 @@ static void list_cells(tdv_elastic_ws *ws, const tdv_mesh *m, size_t *blocks, si
 
 tdv_elastic_ws *tdv_elastic_ws_alloc(const tdv_mesh *m, tdv_err *err) {
   tdv_elastic_ws *ws;
-  size_t nv, ne, nf, blocks, most;
+  size_t nv, ne, nf;
   if (!m) {
     TDV_FAIL(err, TDV_EINVAL, "elastic: NULL mesh");
     return NULL;
@@ -171,8 +175,7 @@ tdv_elastic_ws *tdv_elastic_ws_alloc(const tdv_mesh *m, tdv_err *err) {
   ws->trial = ws->grad ? tdvi_calloc(2 * nf, sizeof *ws->trial, "elastic trial", err) : NULL;
   ws->dx = ws->trial ? tdvi_calloc(2 * nf, sizeof *ws->dx, "elastic step", err) : NULL;
   ws->rhs = ws->dx ? tdvi_calloc(2 * nf, sizeof *ws->rhs, "elastic rhs", err) : NULL;
-  if (ws->rhs) list_cells(ws, m, &blocks, &most);
-  if (!ws->rhs || reserve(ws, blocks, most, err) != TDV_OK) {
+  if (!ws->rhs || reserve(ws, BLOCKS_PER_EDGE * ne, LOCAL_FACES, err) != TDV_OK) {
     tdv_elastic_ws_free(ws);
     return NULL;
   }
