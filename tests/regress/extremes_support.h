@@ -175,6 +175,7 @@ struct stepper {
     flatten.mu_A = sc.mu_area;
     flatten.gtol = sc.gtol;
     flatten.max_iter = sc.max_iter;
+    flatten.predict = sc.predict;
     t1 = tdv_t1_opts_default();
     t1.threshold = sc.t1_threshold;
     t1.refractory = sc.t1_refractory;

@@ -167,6 +167,38 @@ TEST_CASE("passive ring_rate is the passive rate unless given, the new flatten k
   CHECK(std::isinf(given.relax));
 }
 
+TEST_CASE("flatten.predict: fewer Newton solves, the same run to within the tolerance",
+          "[regress][run]") {
+  // The same sheared patch, one row a step, with and without the predictor.
+  // Both flatten every step to max |grad| <= gtol Lbar, so positions differ
+  // by about gtol / (the smallest stiffness ~ 1/N) ~ 1e-8 relative: far
+  // below what moves a T1 decision here, so the T1 counts agree row by row
+  // and the measured fields agree to 1e-6.  The predicted starts are closer,
+  // so the run makes fewer Newton solves (flatten_iterations summed).
+  std::map<std::string, std::vector<double>> s[2];
+  for (int p = 0; p < 2; p++) {
+    const std::string scene = write_scene("predict" + std::to_string(p),
+                                          "duration = 0.5\noutput_every = 1",
+                                          "kind = lattice\nnx = 16\nny = 12\nshear = 0.2",
+                                          "[flatten]\npredict = " + std::to_string(p) + "\n");
+    const std::string out = scratch("predict_out" + std::to_string(p));
+    REQUIRE(run_tdv("run " + scene + " --out " + out, "predict" + std::to_string(p)).status == 0);
+    s[p] = read_series(out + "/series.csv");
+  }
+  REQUIRE(s[0]["step"].size() == 101);
+  REQUIRE(s[1]["step"].size() == 101);
+  double solves[2] = {0, 0};
+  for (size_t i = 0; i < s[0]["step"].size(); i++) {
+    INFO("row " << i);
+    CHECK(s[0]["t1_total"][i] == s[1]["t1_total"][i]);
+    for (const char *q : {"q", "aspect_ratio", "elongation"})
+      CHECK(s[1][q][i] == Approx(s[0][q][i]).epsilon(1e-6));
+    for (int p = 0; p < 2; p++) solves[p] += s[p]["flatten_iterations"][i];
+  }
+  CHECK(s[1]["t1_total"].back() > 0);
+  CHECK(solves[1] < solves[0]);
+}
+
 TEST_CASE("an unperturbed, unsheared lattice is a fixed point", "[regress][run]") {
   // All tensions equal: every g_i is equal, the mean-subtracted increment is
   // exactly 0, targets stay compatible and the flattening has nothing to do;

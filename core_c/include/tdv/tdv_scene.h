@@ -93,6 +93,9 @@ typedef struct tdv_scene {
   int boundary_target; /* tdv_boundary_target (tdv_flatten.h) */
   double gtol;         /* stop when max |gradient| <= gtol */
   int max_iter;        /* Gauss-Newton iterations before TDV_ENOCONV */
+  int predict;         /* 1: start from the last flattening's displacement
+                          added (tdv_flatten_opts predict); 0: from the
+                          positions, as before the predictor */
   /* [geometry] */
   int predicates;      /* tdv_predicates */
   int constructions;   /* tdv_constructions */

@@ -176,6 +176,7 @@ static void configure(tdv_sim *s) {
   s->flatten.mu_collapse = sc->mu_collapse;
   s->flatten.gtol = sc->gtol;
   s->flatten.max_iter = sc->max_iter;
+  s->flatten.predict = sc->predict;
   s->t1 = tdv_t1_opts_default();
   s->t1.threshold = sc->t1_threshold;
   s->t1.refractory = sc->t1_refractory;

@@ -90,6 +90,8 @@ static const tdv_ini_key keys[] = {
      "convergence: max |gradient| of the flattening energy"},
     {"flatten", "max_iter", TDV_INI_INT, OFF(max_iter), 1, 100000, NULL, 0,
      "Newton solves before the run fails"},
+    {"flatten", "predict", TDV_INI_INT, OFF(predict), 0, 1, NULL, 0,
+     "1: each flattening starts from the last one's displacement added; 0: from the positions"},
     {"geometry", "predicates", TDV_INI_CHOICE, OFF(predicates), 0, 0, predicate_modes, 0,
      "exact | naive (plain doubles, not robust)"},
     {"geometry", "constructions", TDV_INI_CHOICE, OFF(constructions), 0, 0, construction_modes, 0,
@@ -167,6 +169,7 @@ tdv_scene tdv_scene_default(void) {
   sc.boundary_target = TDV_BOUNDARY_TARGET_MEAN;
   sc.gtol = TDV_DEFAULT_GTOL;
   sc.max_iter = TDV_DEFAULT_MAX_ITER;
+  sc.predict = 1;
   sc.predicates = TDV_PREDICATES_EXACT;
   sc.constructions = TDV_CONSTRUCTIONS_DOUBLE;
   sc.has_source = 0;
