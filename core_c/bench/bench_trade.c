@@ -382,6 +382,13 @@ static int seeds_per_dt(trade_state *st) {
         }
       }
     }
+  for (q = 0; q < TRADE_NQ; q++) {
+    trade_order *o = &st->order[q];
+    double e[TRADE_NDT];
+    for (j = 0; j < NDT; j++) e[j] = st->seed_error[q][j].err_of_mean;
+    o->points_mean = tdv_bench_trade_fit(NDT, dt_values, e, dt_values[ref], &o->p_mean,
+                                         &o->c_mean, &o->rms_mean);
+  }
   return 0;
 }
 
@@ -413,11 +420,12 @@ static int write_csvs(const trade_state *st, const char *outdir) {
   if (!(f = fopen(path, "w"))) goto fail;
   fprintf(f,
           "quantity,order,coefficient,rms_log_residual,points,err_at_scene_dt,"
-          "seed_spread,err_over_spread\n");
+          "seed_spread,err_over_spread,order_of_mean,rms_log_residual_of_mean\n");
   for (q = 0; q < TRADE_NQ; q++) {
     const trade_order *o = &st->order[q];
-    fprintf(f, "%s,%.4g,%.4g,%.3g,%d,%.4g,%.4g,%.3g\n", tdv_bench_trade_quantity[q], o->p, o->c,
-            o->rms, o->points, o->err_scene_dt, o->spread, o->err_scene_dt / o->spread);
+    fprintf(f, "%s,%.4g,%.4g,%.3g,%d,%.4g,%.4g,%.3g,%.4g,%.3g\n", tdv_bench_trade_quantity[q],
+            o->p, o->c, o->rms, o->points, o->err_scene_dt, o->spread,
+            o->err_scene_dt / o->spread, o->p_mean, o->rms_mean);
   }
   if (fclose(f) != 0) goto fail;
   snprintf(path, sizeof path, "%s/trade_seeds.csv", outdir);

@@ -17,7 +17,8 @@
  *    geometry.predicates, geometry.constructions, flatten.relax;
  *  - trade_order.csv, one row per quantity: the order p and coefficient C
  *    of err(dt) = C (dt^p - dt_ref^p) fitted on the dt sweep, the error at
- *    the scene's dt and the relative spread between seeds at that dt;
+ *    the scene's dt and the relative spread between seeds at that dt, and
+ *    the order of the same fit to the errors of the mean over seeds;
  *  - trade_seeds.csv, one row per quantity and dt of the sweep: the dt
  *    error of the mean over the seeds against their mean at the sweep's
  *    least dt, its standard error and their ratio, and a single

@@ -67,11 +67,15 @@ typedef struct trade_row {
   int run;
 } trade_row;
 
-/* err(dt) = c (dt^p - dt_ref^p) on the dt sweep (tdv_bench_trade_fit). */
+/* err(dt) = c (dt^p - dt_ref^p) on the dt sweep (tdv_bench_trade_fit),
+   and the same fit to the errors of the mean over seeds (trade_seed_error:
+   p_mean, rms_mean, of points_mean nonzero errors). */
 typedef struct trade_order {
   double p, c, rms;
   int points;
   double err_scene_dt, spread;
+  double p_mean, c_mean, rms_mean;
+  int points_mean;
 } trade_order;
 
 /* The dt error of the mean over seeds of one quantity at one dt, against

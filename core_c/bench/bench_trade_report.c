@@ -186,7 +186,8 @@ static int write_md(const trade_state *st, const char *outdir) {
   fprintf(out,
           "\nerr(dt) = coefficient (dt^order - dt_ref^order) fitted to the dt sweep; "
           "seed_spread is the largest over the sample times of the standard deviation "
-          "over %d seeds divided by the mean, at the scene's setting.\n",
+          "over %d seeds divided by the mean, at the scene's setting; order_of_mean is the "
+          "same fit to the errors of the mean over the seeds (err_of_mean below).\n",
           st->nseeds);
   tdv_bench_md_table(out, outdir, "trade_order.csv", "Convergence in dt and spread between seeds");
   fprintf(out, "\n");
@@ -222,6 +223,9 @@ static int write_md(const trade_state *st, const char *outdir) {
               j ? "," : "", e->dt, e->err_of_mean, e->standard_error,
               e->err_of_mean > 0 ? e->err_of_mean / e->standard_error : 0.0, e->err_single);
     }
+    if (st->order[q].points_mean >= 2)
+      fprintf(out, "; fitted as C (dt^p - dt_ref^p): p = %.2g, RMS log residual %.2g",
+              st->order[q].p_mean, st->order[q].rms_mean);
     fprintf(out, ".\n");
   }
   fprintf(out, "\n![error against cost](trade.png)\n");

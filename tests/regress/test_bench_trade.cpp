@@ -127,7 +127,7 @@ TEST_CASE("tdv bench --trade --quick: columns, zero self-error, errors fall with
   const tdvt::csv_text o = tdvt::read_csv_text(dir + "/trade_order.csv");
   CHECK(o.header ==
         "quantity,order,coefficient,rms_log_residual,points,err_at_scene_dt,"
-        "seed_spread,err_over_spread");
+        "seed_spread,err_over_spread,order_of_mean,rms_log_residual_of_mean");
   CHECK(o.rows.size() == 5);
   // The mean over the quick trade's 3 seeds at each dt against their mean
   // at the least dt: that dt's rows are exactly 0 (the same runs); every
