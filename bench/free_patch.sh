@@ -16,7 +16,12 @@
 # axis of the late T1s: < 0 shortens x); N at 2.5 tau; and the patch
 # columns at the end.  A run that fails (exit 1) is kept up to its last good
 # row: its end time says where it stopped.
-#   long      30x20, seeds 1-4, 15 tau, both ring modes (about 2 minutes).
+#   long      30x20, seeds 1-4, 15 tau, both ring modes (about 2 minutes);
+#   exchange  [passive] boundary = exchange: the sizes runs (30x20 seeds
+#             1-6, 60x40 1-3, 120x80 1-2) and the long runs (30x20 seeds
+#             1-4, 15 tau), both ring modes (about 6 minutes); a third
+#             table gives the exchanges (boundary_exits, boundary_entries,
+#             boundary_refused at the end).
 set -eu
 out=${1:?usage: free_patch.sh OUT [TDV] [sizes|switches]}
 tdv=${2:-build/release/tdv}
@@ -49,12 +54,13 @@ run() {
       tend = t; e5 = e; a5 = a; P5 = at("perimeter"); I5 = at("isoperimetric"); r5 = at("ring_fraction")
       b5 = at("boundary_active"); o5 = at("boundary_obtuse"); g5 = at("boundary_angle")
       q5 = at("q_reset"); cells = at("cells")
+      if ("boundary_exits" in c) { x5 = at("boundary_exits"); y5 = at("boundary_entries"); z5 = at("boundary_refused") }
     }
     END {
       OFS = "\t"
       print group, seed, cells, pe, tpe, ew / nw, e5, pa, tpa, aw / nw, a5,
             log(pa / a5) / (tend - tpa), sx / nf, N25, P0, P5, I5, r5, b5, o5,
-            g5 * 180 / 3.141592653589793, q5, tend
+            g5 * 180 / 3.141592653589793, q5, tend, x5 + 0, y5 + 0, z5 + 0
     }' "$dir/series.csv" >>"$rows"
 }
 
@@ -86,6 +92,20 @@ case $campaign in
       done
     done
     ;;
+  exchange)
+    x="--set passive.boundary=exchange"
+    for ring in static dynamic; do
+      # shellcheck disable=SC2086 # $x is a list of arguments
+      {
+        for seed in 1 2 3 4 5 6; do run "30x20 $ring exchange" "$seed" 30 20 --set passive.ring=$ring $x; done
+        for seed in 1 2 3; do run "60x40 $ring exchange" "$seed" 60 40 --set passive.ring=$ring $x; done
+        for seed in 1 2; do run "120x80 $ring exchange" "$seed" 120 80 --set passive.ring=$ring $x; done
+        for seed in 1 2 3 4; do
+          run "30x20 $ring exchange, 15 tau" "$seed" 30 20 --set run.duration=15 --set passive.ring=$ring $x
+        done
+      }
+    done
+    ;;
   *)
     echo "free_patch.sh: unknown campaign $campaign" >&2
     exit 2
@@ -115,3 +135,11 @@ awk -F'\t' '
       print line " |"
     }
   }' "$rows"
+if [ "$campaign" = exchange ]; then
+  echo
+  echo "Exchanges since t = 0, at the end of each run:"
+  echo
+  echo "| run | seed | end t | faces left | faces entered | entries refused |"
+  echo "|---|---|---|---|---|---|"
+  awk -F'\t' '{ printf "| %s | %d | %.2f | %d | %d | %d |\n", $1, $2, $23, $24, $25, $26 }' "$rows"
+fi

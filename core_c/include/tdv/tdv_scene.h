@@ -30,6 +30,11 @@ typedef enum tdv_ring_mode {
   TDV_RING_DYNAMIC = 1 /* the faces touching the boundary, every step */
 } tdv_ring_mode;
 
+typedef enum tdv_boundary_mode {
+  TDV_BOUNDARY_FIXED = 0,   /* the outline keeps its vertices (the reference's) */
+  TDV_BOUNDARY_EXCHANGE = 1 /* faces leave and enter at the boundary (tdv_exchange.h) */
+} tdv_boundary_mode;
+
 typedef enum tdv_tension_law_choice {
   TDV_SCENE_LAW_POWER_CUTOFF = 0, /* g = T^n - cutoff T^(n+1) - rate Tp (code) */
   TDV_SCENE_LAW_POWER = 1         /* f = Tbar (T / Tbar)^n (paper) */
@@ -83,6 +88,7 @@ typedef struct tdv_scene {
   double ring_rate;    /* 1/tau: homeostasis of the boundary ring (= passive_rate
                           unless given) */
   int ring;            /* tdv_ring_mode of the homeostatic boundary ring */
+  int boundary;        /* tdv_boundary_mode */
   /* [t1] */
   double t1_threshold; /* 0: exact in-circle; > 0: signed length <= value */
   int t1_refractory;   /* steps before a flipped edge may flip again */

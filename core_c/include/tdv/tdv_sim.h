@@ -69,6 +69,11 @@ typedef struct tdv_sim_row {
   double iso_strain, iso_angle;
   double elastic_energy, elastic_residual;
   int elastic_iterations;
+  /* the boundary exchange only ([passive] boundary = exchange; the columns
+     exist only then, never with the elastic model): faces that left and
+     entered since t = 0, entries the mesh refused (tdv_exchange.h) */
+  int exchange;            /* 1: the row has the columns below */
+  int64_t exits, entries, entries_refused;
 } tdv_sim_row;
 
 /** Build the initial condition of scene sc (already finished) with the

@@ -80,6 +80,12 @@ tdv_status tdv_cycles_step(tdv_cycles *c, const tdv_mesh *before, const tdv_mesh
   if (st != TDV_OK) return st;
   for (tdv_idx f = 0; f < c->nf; f++) {
     const double q = c->ltc[f].q;
+    /* A face that left at the boundary ends its cycle unfinished; one that
+       entered there has no T1 behind it yet, as the faces of t = 0. */
+    if (!tdv_mesh_face_live(after, f) || !tdv_mesh_face_live(before, f)) {
+      c->low[f] = NO_CYCLE;
+      continue;
+    }
     if (recreated(before, after, f)) {
       if (c->low[f] != NO_CYCLE) {
         c->totals.sum += c->low[f];

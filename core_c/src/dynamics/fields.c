@@ -37,6 +37,7 @@ void tdv_fields_free(tdv_fields *f) {
  * tensions are exactly compatible with the triangulation. */
 void tdv_fields_set_geometric(tdv_fields *f, const tdv_mesh *m) {
   for (tdv_idx h = 0; h < f->nhe && h < 2 * m->ne; h++) {
+    if (!tdv_mesh_edge_live(m, tdv_he_edge(h))) continue;
     f->T[h] = tdv_mesh_edge_length(m, tdv_he_edge(h));
     f->Tp[h] = 0.0;
   }

@@ -213,6 +213,10 @@ tdv_status tdv_flatten_targets(const tdv_mesh *m, const tdv_fields *f,
     return TDV_FAIL(err, TDV_EINVAL, "flatten: unknown boundary target %d", (int)boundary);
   for (tdv_idx e = 0; e < m->ne; e++) {
     const tdv_idx h = 2 * e;
+    if (!tdv_mesh_edge_live(m, e)) {
+      lbar[e] = 1.0; /* a free slot: never read */
+      continue;
+    }
     if (boundary == TDV_BOUNDARY_TARGET_FACE && !tdv_mesh_edge_interior(m, e))
       lbar[e] = f->T[m->he_face[h] != TDV_NONE ? h : h + 1];
     else
@@ -261,11 +265,16 @@ static tdv_idx evaluate(const tdv_mesh *m, const double *x, const double *y,
   const double floor_A = o->relu_frac * o->A0;
   double s = 0;
   memset(g, 0, (size_t)ws->ncol * sizeof *g);
+  memset(r, 0, (size_t)ws->nrow * sizeof *r); /* the rows of free slots stay 0 */
   for (tdv_idx e = 0; e < m->ne; e++) {
-    const tdv_idx a = m->he_orig[2 * e], b = m->he_orig[2 * e + 1];
-    const double dx = x[a] - x[b], dy = y[a] - y[b];
-    const double l = sqrt(dx * dx + dy * dy);
-    double ux, uy;
+    tdv_idx a, b;
+    double dx, dy, l, ux, uy;
+    if (!tdv_mesh_edge_live(m, e)) continue;
+    a = m->he_orig[2 * e];
+    b = m->he_orig[2 * e + 1];
+    dx = x[a] - x[b];
+    dy = y[a] - y[b];
+    l = sqrt(dx * dx + dy * dy);
     if (!(l > 0)) return e;
     ux = dx / l;
     uy = dy / l;
@@ -279,6 +288,7 @@ static tdv_idx evaluate(const tdv_mesh *m, const double *x, const double *y,
     tdv_idx v[3], h[3];
     double d[3][2], A, ga;
     const int32_t ra = ws->ne + f, rr = ws->ne + ws->nf + f;
+    if (!tdv_mesh_face_live(m, f)) continue;
     face_corners(m, f, v, h);
     A = face_area(v, x, y, d);
     r[ra] = sa * (A - o->A0);
@@ -338,7 +348,8 @@ static void build_pattern(const tdv_mesh *m, tdv_flatten_ws *ws) {
   const tdv_idx nv = m->nv, nhe = 2 * m->ne;
   tdv_idx *blk = ws->blk, *fill = ws->dslot; /* dslot is rewritten below */
   memset(blk, 0, ((size_t)nv + 1) * sizeof *blk);
-  for (tdv_idx h = 0; h < nhe; h++) blk[m->he_orig[h] + 1]++;
+  for (tdv_idx h = 0; h < nhe; h++)
+    if (m->he_orig[h] != TDV_NONE) blk[m->he_orig[h] + 1]++; /* free slots add none */
   for (tdv_idx v = 0; v < nv; v++) blk[v + 1] += blk[v] + 1;
   for (tdv_idx v = 0; v < nv; v++) {
     ws->nbr[blk[v]] = v;
@@ -346,6 +357,7 @@ static void build_pattern(const tdv_mesh *m, tdv_flatten_ws *ws) {
     fill[v] = blk[v] + 1;
   }
   for (tdv_idx h = 0; h < nhe; h++) {
+    if (m->he_orig[h] == TDV_NONE) continue;
     const tdv_idx p = fill[m->he_orig[h]]++;
     ws->nbr[p] = m->he_orig[h ^ 1];
     ws->tag[p] = h;
@@ -392,6 +404,7 @@ static void assemble(const tdv_mesh *m, const double *x, const double *y,
     p[4 * ws->dslot[v]] = p[4 * ws->dslot[v] + 3] = lambda;
   }
   for (tdv_idx e = 0; e < m->ne; e++) {
+    if (!tdv_mesh_edge_live(m, e)) continue;
     const tdv_idx a = m->he_orig[2 * e], b = m->he_orig[2 * e + 1];
     const double dx = x[a] - x[b], dy = y[a] - y[b];
     const double l = sqrt(dx * dx + dy * dy), ux = dx / l, uy = dy / l;
@@ -407,6 +420,7 @@ static void assemble(const tdv_mesh *m, const double *x, const double *y,
   for (tdv_idx f = 0; f < m->nf; f++) {
     tdv_idx v[3], h[3];
     double d[3][2], wA, s, q;
+    if (!tdv_mesh_face_live(m, f)) continue;
     face_corners(m, f, v, h);
     face_coefs(o, face_area(v, x, y, d), &wA, &s);
     q = full ? 0.5 * s : 0.0; /* s d^2A/dx_i dy_j = (s/2) K_ij */
@@ -516,6 +530,7 @@ static void build_rows(const tdv_mesh *m, const double *x, const double *y,
   const double sa = sqrt(o->mu_A), sr = sqrt(o->mu_collapse);
   ws->tnnz = 0;
   for (tdv_idx e = 0; e < m->ne; e++) {
+    if (!tdv_mesh_edge_live(m, e)) continue;
     const tdv_idx a = m->he_orig[2 * e], b = m->he_orig[2 * e + 1];
     const double dx = x[a] - x[b], dy = y[a] - y[b];
     const double l = sqrt(dx * dx + dy * dy), ux = dx / l, uy = dy / l;
@@ -528,6 +543,7 @@ static void build_rows(const tdv_mesh *m, const double *x, const double *y,
     tdv_idx v[3], h[3];
     double d[3][2];
     const int32_t ra = ws->ne + f, rr = ws->ne + ws->nf + f;
+    if (!tdv_mesh_face_live(m, f)) continue;
     face_corners(m, f, v, h);
     (void)face_area(v, x, y, d);
     for (int i = 0; i < 3; i++) {
@@ -549,6 +565,7 @@ static tdv_status check_args(const tdv_mesh *m, const double *lbar,
                              const tdv_flatten_opts *o, const tdv_flatten_ws *ws,
                              double *Lbar, tdv_err *err) {
   double s = 0;
+  tdv_idx live = 0;
   tdv_status st;
   if (!m || !lbar || !ws) return TDV_FAIL(err, TDV_EINVAL, "flatten: NULL argument");
   if ((st = tdv_flatten_opts_check(o, err)) != TDV_OK) return st;
@@ -557,16 +574,18 @@ static tdv_status check_args(const tdv_mesh *m, const double *lbar,
                     "workspace (%d, %d, %d)", (int)m->nv, (int)m->ne, (int)m->nf,
                     (int)ws->nv, (int)ws->ne, (int)ws->nf);
   for (tdv_idx e = 0; e < m->ne; e++) {
+    if (!tdv_mesh_edge_live(m, e)) continue;
     if (!(isfinite(lbar[e]) && lbar[e] > 0))
       return TDV_FAIL(err, TDV_EINVAL, "flatten: target of edge %d = %g not "
                       "finite and > 0", (int)e, lbar[e]);
     s += lbar[e];
+    live++;
   }
   for (tdv_idx v = 0; v < m->nv; v++)
     if (!isfinite(m->x[v]) || !isfinite(m->y[v]))
       return TDV_FAIL(err, TDV_EINVAL, "flatten: vertex %d position not finite",
                       (int)v);
-  *Lbar = s / m->ne;
+  *Lbar = s / live;
   return TDV_OK;
 }
 
@@ -585,14 +604,18 @@ tdv_status tdv_flatten_energy(const tdv_mesh *m, const double *lbar,
   return TDV_OK;
 }
 
-static tdv_flatten_report make_report(const tdv_flatten_ws *ws, double E,
+static tdv_flatten_report make_report(const tdv_mesh *m, const tdv_flatten_ws *ws, double E,
                                       double gmax, int it, long cg) {
   tdv_flatten_report rep;
   double s = 0;
-  for (tdv_idx e = 0; e < ws->ne; e++) s += ws->r[e] * ws->r[e];
+  tdv_idx live = 0;
+  for (tdv_idx e = 0; e < ws->ne; e++) {
+    s += ws->r[e] * ws->r[e]; /* 0 on a free slot */
+    live += tdv_mesh_edge_live(m, e);
+  }
   rep.iterations = it;
   rep.linear_iterations = cg;
-  rep.rms_edge = sqrt(s / ws->ne);
+  rep.rms_edge = sqrt(s / live);
   rep.max_grad = gmax;
   rep.energy = E;
   return rep;
@@ -793,7 +816,7 @@ tdv_status tdv_flatten_solve(tdv_mesh *m, const double *lbar,
     lambda = fmax(lambda / FLATTEN_DAMPING_FACTOR, o->damping);
     done = gmax <= target || max_abs(ws->dx, ws->ncol) <= o->xtol * (Lbar + xmax);
   }
-  fin = make_report(ws, E, gmax, it, cg_total);
+  fin = make_report(m, ws, E, gmax, it, cg_total);
   if (rep) *rep = fin;
   if (!done)
     return TDV_FAIL(err, TDV_ENOCONV, "flatten: no convergence after %d solves: "
@@ -829,7 +852,7 @@ static size_t saved_layout(const tdv_flatten_ws *ws, double **vals, double **xy,
 /* A handle built on the flattening's Hessian has the workspace's sizes. */
 static int state_fits(const tdv_flatten_ws *ws, const tdv_spd_state *st) {
   return st->np == 0 ||
-         (st->np == ws->nv && (size_t)st->nnz == (size_t)ws->nv + 2 * (size_t)ws->ne);
+         (st->np == ws->nv && (size_t)st->nnz <= (size_t)ws->nv + 2 * (size_t)ws->ne);
 }
 
 tdv_status tdv_flatten_ws_save(tdv_flatten_ws *ws, const tdv_geom *geo, void **state,
@@ -914,6 +937,7 @@ tdv_status tdv_flatten_relax(const tdv_mesh *m, tdv_fields *f, double relax,
   keep = isinf(relax) ? 0.0 : exp(-relax * dt);
   /* Check every new value first, then write: f is untouched on failure. */
   for (tdv_idx e = 0; e < m->ne; e++) {
+    if (!tdv_mesh_edge_live(m, e)) continue;
     const double l = tdv_mesh_edge_length(m, e);
     for (tdv_idx h = 2 * e; h <= 2 * e + 1; h++) {
       const double T = relaxed(f->T[h], l, keep);
@@ -923,6 +947,7 @@ tdv_status tdv_flatten_relax(const tdv_mesh *m, tdv_fields *f, double relax,
     }
   }
   for (tdv_idx e = 0; e < m->ne; e++) {
+    if (!tdv_mesh_edge_live(m, e)) continue;
     const double l = tdv_mesh_edge_length(m, e);
     f->T[2 * e] = relaxed(f->T[2 * e], l, keep);
     f->T[2 * e + 1] = relaxed(f->T[2 * e + 1], l, keep);

@@ -16,9 +16,12 @@
 double tdv_gauge_total_area(const tdv_mesh *m, const double *x, const double *y) {
   double s = 0;
   for (tdv_idx f = 0; f < m->nf; f++) {
-    const tdv_idx h = m->face_he[f];
-    const tdv_idx a = m->he_orig[h], b = m->he_orig[m->he_next[h]],
-                  c = m->he_orig[m->he_prev[h]];
+    tdv_idx h, a, b, c;
+    if (!tdv_mesh_face_live(m, f)) continue;
+    h = m->face_he[f];
+    a = m->he_orig[h];
+    b = m->he_orig[m->he_next[h]];
+    c = m->he_orig[m->he_prev[h]];
     s += 0.5 * ((x[b] - x[a]) * (y[c] - y[a]) - (x[c] - x[a]) * (y[b] - y[a]));
   }
   return s;

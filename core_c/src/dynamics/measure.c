@@ -22,6 +22,7 @@
 struct tdv_measure_ws {
   tdv_idx nv, ne, nf;
   tdv_ltc *ltc;      /* [nf] */
+  unsigned char *live; /* [nf] live faces: the slots the averages use */
   double *mx, *my;   /* [nv] vertex-mean centroids */
   unsigned char *is_cell; /* [nv] */
   double *buf;       /* [nv] sorted coordinates */
@@ -40,11 +41,12 @@ tdv_measure_ws *tdv_measure_ws_alloc(tdv_idx nv, tdv_idx ne, tdv_idx nf, tdv_err
   ws->ne = ne;
   ws->nf = nf;
   ws->ltc = tdvi_calloc((size_t)nf, sizeof *ws->ltc, "measure ltc", err);
+  ws->live = tdvi_calloc((size_t)nf, 1, "measure live faces", err);
   ws->mx = tdvi_calloc((size_t)nv, sizeof(double), "measure centroids", err);
   ws->my = tdvi_calloc((size_t)nv, sizeof(double), "measure centroids", err);
   ws->is_cell = tdvi_calloc((size_t)nv, 1, "measure cells", err);
   ws->buf = tdvi_calloc((size_t)nv, sizeof(double), "measure buffer", err);
-  if (!ws->ltc || !ws->mx || !ws->my || !ws->is_cell || !ws->buf) {
+  if (!ws->ltc || !ws->live || !ws->mx || !ws->my || !ws->is_cell || !ws->buf) {
     tdv_measure_ws_free(ws);
     return NULL;
   }
@@ -54,6 +56,7 @@ tdv_measure_ws *tdv_measure_ws_alloc(tdv_idx nv, tdv_idx ne, tdv_idx nf, tdv_err
 void tdv_measure_ws_free(tdv_measure_ws *ws) {
   if (!ws) return;
   free(ws->ltc);
+  free(ws->live);
   free(ws->mx);
   free(ws->my);
   free(ws->is_cell);
@@ -165,7 +168,8 @@ tdv_status tdv_measure_take(tdv_measure_ws *ws, const tdv_mesh *m, const tdv_geo
     return TDV_FAIL(err, TDV_EINVAL, "measure: workspace sized for another mesh");
   s = tdv_ltc_faces(m, geo, ws->ltc, err);
   if (s != TDV_OK) return s;
-  tdv_ltc_average(ws->ltc, m->nf, NULL, &out->q, &out->N, &out->Q, &out->theta);
+  for (tdv_idx f = 0; f < m->nf; f++) ws->live[f] = (unsigned char)tdv_mesh_face_live(m, f);
+  tdv_ltc_average(ws->ltc, m->nf, ws->live, &out->q, &out->N, &out->Q, &out->theta);
 
   tdv_voronoi_cells(m, cc, NULL, NULL, NULL, ws->mx, ws->my, ws->is_cell);
   for (v = 0; v < m->nv; v++) ncell += ws->is_cell[v];
@@ -190,12 +194,15 @@ tdv_status tdv_measure_patch(const tdv_mesh *m, const unsigned char *ring, tdv_p
                              tdv_err *err) {
   const double pi = 3.14159265358979323846;
   double perimeter = 0, area;
-  tdv_idx f, e, v, in_ring = 0, at_boundary = 0, active_at_boundary = 0, nb = 0, obtuse = 0;
+  tdv_idx f, e, v, live = 0, in_ring = 0, at_boundary = 0, active_at_boundary = 0, nb = 0, obtuse = 0;
   int64_t corners = 0;
   tdv_patch_shape p;
   if (!m || !ring || !out) return TDV_FAIL(err, TDV_EINVAL, "measure: NULL mesh, ring or output");
   for (f = 0; f < m->nf; f++) {
-    const int touches = tdv_tension_face_homeostatic(m, f);
+    int touches;
+    if (!tdv_mesh_face_live(m, f)) continue;
+    touches = tdv_tension_face_homeostatic(m, f);
+    live++;
     in_ring += ring[f] != 0;
     at_boundary += touches;
     active_at_boundary += touches && !ring[f];
@@ -210,7 +217,7 @@ tdv_status tdv_measure_patch(const tdv_mesh *m, const unsigned char *ring, tdv_p
       corners++;
   }
   for (e = 0; e < m->ne; e++) {
-    if (tdv_mesh_edge_interior(m, e)) continue;
+    if (!tdv_mesh_edge_live(m, e) || tdv_mesh_edge_interior(m, e)) continue;
     nb++;
     perimeter += tdv_mesh_edge_length(m, e);
     /* one-sided: (|e| / 2) cot of the angle opposite e in its one face */
@@ -222,7 +229,7 @@ tdv_status tdv_measure_patch(const tdv_mesh *m, const unsigned char *ring, tdv_p
                     "edges, perimeter %g, area %g)", nb, perimeter, area);
   p.perimeter = perimeter;
   p.isoperimetric = 4 * pi * area / (perimeter * perimeter);
-  p.ring_fraction = (double)in_ring / m->nf;
+  p.ring_fraction = (double)in_ring / live;
   p.boundary_active = at_boundary ? (double)active_at_boundary / at_boundary : 0.0;
   p.boundary_obtuse = (double)obtuse / nb;
   p.boundary_angle = pi * (nb - 2) / (double)corners;

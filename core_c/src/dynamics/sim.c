@@ -20,6 +20,7 @@
 #include "tdv/tdv_cycles.h"
 #include "tdv/tdv_elastic.h"
 #include "tdv/tdv_events.h"
+#include "tdv/tdv_exchange.h"
 #include "tdv/tdv_flatten.h"
 #include "tdv/tdv_gauge.h"
 #include "tdv/tdv_init.h"
@@ -63,6 +64,10 @@ struct tdv_sim {
   double t1_cos_sum, t1_sin_sum; /* cos, sin 2 theta of the listed flips since the row */
   int64_t t1_axes;              /* how many */
   int measured;
+
+  /* the boundary exchange ([passive] boundary = exchange) */
+  int exchange;
+  int64_t exchanges[3];         /* exits, entries, refused entries since t = 0 */
 
   /* the elastic model ([cells] model = elastic): cc is then state */
   int elastic;
@@ -126,6 +131,7 @@ static tdv_status state_items(tdv_sim *s, tdv_checkpoint_item *it, size_t *n, td
   STATE("t1_axes.since_row", &s->t1_axes, 1);
   STATE("t1_axes.cos_sum", &s->t1_cos_sum, 1);
   STATE("t1_axes.sin_sum", &s->t1_sin_sum, 1);
+  if (s->exchange) STATE("exchange.counts", s->exchanges, 3);
   if (s->elastic) {
     STATE("elastic.cells", s->cc, 2 * nf);
     STATE("elastic.pins", s->pins, 2 * nv);
@@ -182,6 +188,7 @@ static void configure(tdv_sim *s) {
   s->t1.refractory = sc->t1_refractory;
   s->t1.observe = sc->events ? tdv_events_observe : NULL;
   s->elastic = sc->cells_model == TDV_CELLS_ELASTIC;
+  s->exchange = sc->boundary == TDV_BOUNDARY_EXCHANGE;
   s->elastic_opts = tdv_elastic_opts_default();
   if (s->elastic) {
     tdv_elastic_opts *o = &s->elastic_opts;
@@ -239,6 +246,38 @@ static tdv_status build_initial(tdv_sim *s, tdv_err *err) {
     tdv_fields_set_geometric(s->fields, s->mesh);
     tdv_tension_ring(s->mesh, s->ring);
   }
+  return TDV_OK;
+}
+
+/* The free slots a boundary exchange takes its entering faces from: as
+   many edge and face slots as the initial outline has edges (the mesh
+   keeps every id, tdv_mesh.h).  The free half-edges' tensions are 0 and
+   the free faces' ring flags 0 until a face enters. */
+static tdv_status reserve_exchange_slots(tdv_sim *s, tdv_err *err) {
+  const tdv_mesh *m = s->mesh;
+  tdv_idx nb = 0;
+  tdv_mesh *bigger;
+  tdv_fields *fields;
+  unsigned char *ring;
+  for (tdv_idx e = 0; e < m->ne; e++) nb += !tdv_mesh_edge_interior(m, e);
+  bigger = tdv_mesh_reserve(m, nb, nb, err);
+  fields = tdv_fields_alloc(2 * (m->ne + nb), err);
+  ring = tdvi_calloc((size_t)(m->nf + nb), 1, "boundary ring", err);
+  if (!bigger || !fields || !ring) {
+    tdv_mesh_free(bigger);
+    tdv_fields_free(fields);
+    free(ring);
+    return err ? err->code : TDV_ENOMEM;
+  }
+  memcpy(fields->T, s->fields->T, 2 * (size_t)m->ne * sizeof *fields->T);
+  memcpy(fields->Tp, s->fields->Tp, 2 * (size_t)m->ne * sizeof *fields->Tp);
+  memcpy(ring, s->ring, (size_t)m->nf);
+  tdv_mesh_free(s->mesh);
+  tdv_fields_free(s->fields);
+  free(s->ring);
+  s->mesh = bigger;
+  s->fields = fields;
+  s->ring = ring;
   return TDV_OK;
 }
 
@@ -337,6 +376,7 @@ tdv_sim *tdv_sim_alloc(const tdv_scene *sc, const tdv_geom *geo, tdv_err *err) {
   tdv_status st;
   if (!s) return NULL;
   st = build_initial(s, err);
+  if (st == TDV_OK && s->exchange) st = reserve_exchange_slots(s, err);
   if (st == TDV_OK) st = tdv_tension_opts_check(&s->tension, err);
   if (st == TDV_OK) st = tdv_flatten_opts_check(&s->flatten, err);
   if (st == TDV_OK && s->elastic) st = tdv_elastic_opts_check(&s->elastic_opts, err);
@@ -396,6 +436,7 @@ static tdv_status check_orientation(const tdv_sim *s, tdv_err *err) {
   const tdv_mesh *m = s->mesh;
   tdv_idx f;
   for (f = 0; f < m->nf; f++) {
+    if (!tdv_mesh_face_live(m, f)) continue;
     tdv_idx h = m->face_he[f], a = m->he_orig[h], b = m->he_orig[m->he_next[h]],
             c = m->he_orig[m->he_prev[h]];
     double pa[2] = {m->x[a], m->y[a]}, pb[2] = {m->x[b], m->y[b]}, pc[2] = {m->x[c], m->y[c]};
@@ -449,6 +490,7 @@ static tdv_status stage_failed(tdv_sim *s, const char *stage, tdv_status st, tdv
 /* PAPER: alg:tissue-sim -- the order of work in one step, written once. */
 tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
   tdv_t1_report t1 = {0, 0};
+  tdv_exchange_report exchanged = {0, 0, 0};
   tdv_gauge_map map;
   tdv_status st;
   copy_state(s->backup, s->backup_fields, s->mesh, s->fields);
@@ -496,6 +538,12 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
                     s->flipped_cap, s->t1_ws, &t1, err);
   if (st != TDV_OK) return stage_failed(s, "t1", st, err);
   s->nflipped = t1.flips;
+  /* 5b. Boundary exchange: boundary faces whose cell vertex lies outside
+        leave, corners past 3 pi / 2 take a face in (tdv_exchange.h). */
+  if (s->exchange) {
+    st = tdv_exchange_stage(s->mesh, s->fields, s->ring, s->last_flip, s->geo, &exchanged, err);
+    if (st != TDV_OK) return stage_failed(s, "exchange", st, err);
+  }
   /* 6. Gauge: the previous step's area, centre and orientation. */
   enter_stage(s, TDV_STAGE_GAUGE);
   st = tdv_gauge_apply(s->mesh, s->backup->x, s->backup->y, &map, err);
@@ -513,6 +561,9 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
   s->t1_total += t1.flips;
   s->t1_since_row += t1.flips;
   s->refused_since_row += t1.refused;
+  s->exchanges[0] += exchanged.exits;
+  s->exchanges[1] += exchanged.entries;
+  s->exchanges[2] += exchanged.refused;
   add_flip_axes(s);
   return TDV_OK;
 }
@@ -561,6 +612,12 @@ tdv_status tdv_sim_measure(tdv_sim *s, tdv_sim_row *row, tdv_err *err) {
     row->elastic_residual = s->elastic_report.residual;
     row->elastic_iterations = s->elastic_report.iterations;
   }
+  if (s->exchange) {
+    row->exchange = 1;
+    row->exits = s->exchanges[0];
+    row->entries = s->exchanges[1];
+    row->entries_refused = s->exchanges[2];
+  }
   s->t1_cos_sum = s->t1_sin_sum = 0;
   s->t1_axes = 0;
   s->t1_since_row = 0;
@@ -575,7 +632,10 @@ tdv_status tdv_sim_measure(tdv_sim *s, tdv_sim_row *row, tdv_err *err) {
   "flatten_residual,flatten_iterations,t1_refused,perimeter,isoperimetric,ring_fraction,"       \
   "boundary_active,boundary_obtuse,boundary_angle,t1_cycles,q_reset,t1_Nx,t1_Ny"
 
+#define EXCHANGE_COLUMNS ",boundary_exits,boundary_entries,boundary_refused"
+
 const char *tdv_sim_row_header(const tdv_sim *s) {
+  if (s && s->exchange) return ROW_COLUMNS EXCHANGE_COLUMNS;
   return s && s->elastic ? ROW_COLUMNS
          ",iso_strain,iso_angle,elastic_energy,elastic_residual,elastic_iterations"
                          : ROW_COLUMNS;
@@ -593,6 +653,9 @@ tdv_status tdv_sim_row_write(FILE *out, const tdv_sim_row *r, tdv_err *err) {
   if (n >= 0 && r->elastic)
     n = fprintf(out, ",%.17g,%.17g,%.17g,%.17g,%d", r->iso_strain, r->iso_angle,
                 r->elastic_energy, r->elastic_residual, r->elastic_iterations);
+  if (n >= 0 && r->exchange)
+    n = fprintf(out, ",%lld,%lld,%lld", (long long)r->exits, (long long)r->entries,
+                (long long)r->entries_refused);
   if (n >= 0) n = fputc('\n', out) == EOF ? -1 : 0;
   if (n < 0) return TDV_FAIL(err, TDV_EIO, "series: write failed: %s", strerror(errno));
   return TDV_OK;

@@ -71,7 +71,8 @@ int tdv_tension_face_homeostatic(const tdv_mesh *m, tdv_idx f) {
 }
 
 void tdv_tension_ring(const tdv_mesh *m, unsigned char *ring) {
-  for (tdv_idx f = 0; f < m->nf; f++) ring[f] = (unsigned char)tdv_tension_face_homeostatic(m, f);
+  for (tdv_idx f = 0; f < m->nf; f++)
+    ring[f] = (unsigned char)(tdv_mesh_face_live(m, f) && tdv_tension_face_homeostatic(m, f));
 }
 
 /* ---- one triangle -------------------------------------------------------- */
@@ -250,8 +251,9 @@ tdv_status tdv_tension_step(const tdv_mesh *m, tdv_fields *f,
    * A face reads only its own half-edges, which no other face writes, so the
    * two passes see the same inputs and f is untouched unless all succeed. */
   for (tdv_idx face = 0; face < m->nf; face++)
-    if ((st = face_new(m, f, ring, opt, face, h, Tn, Tpn, err)) != TDV_OK) return st;
+    if (tdv_mesh_face_live(m, face) && (st = face_new(m, f, ring, opt, face, h, Tn, Tpn, err)) != TDV_OK) return st;
   for (tdv_idx face = 0; face < m->nf; face++) {
+    if (!tdv_mesh_face_live(m, face)) continue;
     (void)face_new(m, f, ring, opt, face, h, Tn, Tpn, NULL);
     for (int i = 0; i < 3; i++) {
       f->T[h[i]] = Tn[i];

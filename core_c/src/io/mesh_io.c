@@ -56,13 +56,17 @@ static tdv_status check_finite(const tdv_mesh *m, const tdv_fields *f,
   return TDV_OK;
 }
 
-/* The records; returns 0 when a write failed. */
+/* The records; returns 0 when a write failed.  Free slots (tdv_mesh.h)
+ * are left out and the live faces and half-edges numbered in id order
+ * (newf[nf] is scratch), so the file is a mesh of the format as it is. */
 static int write_body(FILE *fp, const tdv_mesh *m, const tdv_fields *f,
                       const double *cc, const unsigned char *ring, const double *cx,
                       const double *cy, const unsigned char *is_cell,
-                      const char *revision) {
+                      const char *revision, tdv_idx *newf) {
   int ok = 1;
-  tdv_idx i;
+  tdv_idx i, ne, nf, k = 0;
+  tdv_mesh_live_counts(m, &ne, &nf);
+  for (i = 0; i < m->nf; ++i) newf[i] = tdv_mesh_face_live(m, i) ? k++ : TDV_NONE;
   ok &= fprintf(fp,
                 "# tdv mesh %d\n"
                 "# revision %s\n"
@@ -82,18 +86,22 @@ static int write_body(FILE *fp, const tdv_mesh *m, const tdv_fields *f,
   for (i = 0; i < m->nv && ok; ++i)
     ok &= fprintf(fp, "%d %.17g %.17g %.17g %.17g %d\n", (int)i, m->x[i],
                   m->y[i], cx[i], cy[i], is_cell[i] ? 1 : 0) > 0;
-  ok &= fprintf(fp, "faces %d\n", (int)m->nf) > 0;
+  ok &= fprintf(fp, "faces %d\n", (int)nf) > 0;
   for (i = 0; i < m->nf && ok; ++i) {
-    const tdv_idx h = m->face_he[i], g = m->he_next[h];
-    ok &= fprintf(fp, "%d %d %d %d %.17g %.17g %d\n", (int)i, (int)m->he_orig[h],
+    const tdv_idx h = m->face_he[i], g = h == TDV_NONE ? h : m->he_next[h];
+    if (newf[i] == TDV_NONE) continue;
+    ok &= fprintf(fp, "%d %d %d %d %.17g %.17g %d\n", (int)newf[i], (int)m->he_orig[h],
                   (int)m->he_orig[g], (int)m->he_orig[m->he_next[g]],
                   cc[2 * i], cc[2 * i + 1], ring && ring[i] ? 1 : 0) > 0;
   }
-  ok &= fprintf(fp, "half-edges %d\n", (int)(2 * m->ne)) > 0;
-  for (i = 0; i < 2 * m->ne && ok; ++i)
-    ok &= fprintf(fp, "%d %d %d %d %.17g %.17g\n", (int)i, (int)m->he_orig[i],
-                  (int)tdv_mesh_he_dest(m, i), (int)m->he_face[i], f->T[i],
-                  f->Tp[i]) > 0;
+  ok &= fprintf(fp, "half-edges %d\n", (int)(2 * ne)) > 0;
+  for (i = 0, k = 0; i < 2 * m->ne && ok; ++i) {
+    const tdv_idx face = m->he_face[i];
+    if (!tdv_mesh_edge_live(m, tdv_he_edge(i))) continue;
+    ok &= fprintf(fp, "%d %d %d %d %.17g %.17g\n", (int)k++, (int)m->he_orig[i],
+                  (int)tdv_mesh_he_dest(m, i), (int)(face == TDV_NONE ? face : newf[face]),
+                  f->T[i], f->Tp[i]) > 0;
+  }
   return ok && fflush(fp) == 0 && !ferror(fp);
 }
 
@@ -102,6 +110,7 @@ tdv_status tdv_mesh_io_write(FILE *fp, const tdv_mesh *m, const tdv_fields *f,
                              const char *revision, tdv_err *err) {
   double *cx, *cy;
   unsigned char *is_cell;
+  tdv_idx *newf;
   tdv_status st;
   if (!fp || !m || !f || !cc || !revision)
     return TDV_FAIL(err, TDV_EINVAL, "mesh_io: NULL argument");
@@ -113,19 +122,21 @@ tdv_status tdv_mesh_io_write(FILE *fp, const tdv_mesh *m, const tdv_fields *f,
   cx = tdvi_calloc((size_t)m->nv, sizeof *cx, "mesh_io centroids", err);
   cy = tdvi_calloc((size_t)m->nv, sizeof *cy, "mesh_io centroids", err);
   is_cell = tdvi_calloc((size_t)m->nv, 1, "mesh_io cell flags", err);
-  if (!cx || !cy || !is_cell) {
+  newf = tdvi_calloc((size_t)m->nf, sizeof *newf, "mesh_io face ids", err);
+  if (!cx || !cy || !is_cell || !newf) {
     st = TDV_ENOMEM;
   } else {
     tdv_voronoi_cells(m, cc, NULL, cx, cy, NULL, NULL, is_cell);
     st = check_finite(m, f, cc, cx, cy, err);
     errno = 0;
-    if (st == TDV_OK && !write_body(fp, m, f, cc, ring, cx, cy, is_cell, revision))
+    if (st == TDV_OK && !write_body(fp, m, f, cc, ring, cx, cy, is_cell, revision, newf))
       st = TDV_FAIL(err, TDV_EIO, "mesh_io: write failed: %s",
                     errno ? strerror(errno) : "stream error");
   }
   free(cx);
   free(cy);
   free(is_cell);
+  free(newf);
   return st;
 }
 

@@ -177,6 +177,7 @@ static void draw_triangulation(cairo_t *cr, const tdv_render_frame *fr,
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
   for (e = 0; e < m->ne; ++e) {
     const tdv_idx a = m->he_orig[2 * e], b = m->he_orig[2 * e + 1];
+    if (!tdv_mesh_edge_live(m, e)) continue;
     cairo_move_to(cr, px(fr, m->x[a]), py(fr, m->y[a]));
     cairo_line_to(cr, px(fr, m->x[b]), py(fr, m->y[b]));
   }

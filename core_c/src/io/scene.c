@@ -22,6 +22,7 @@
 static const char *const initial_kinds[] = {"lattice", "hard_disks", "file", NULL};
 static const char *const laws[] = {"power_cutoff", "power", NULL};
 static const char *const ring_modes[] = {"static", "dynamic", NULL};
+static const char *const boundary_modes[] = {"fixed", "exchange", NULL};
 static const char *const boundary_targets[] = {"mean", "face", NULL};
 static const char *const predicate_modes[] = {"exact", "naive", NULL};
 static const char *const construction_modes[] = {"double", "exact", NULL};
@@ -74,6 +75,9 @@ static const tdv_ini_key keys[] = {
     {"passive", "ring", TDV_INI_CHOICE, OFF(ring), 0, 0, ring_modes, 0,
      "homeostatic boundary ring: static (faces touching the boundary at t = 0, "
      "by id; the reference's) | dynamic (recomputed every step)"},
+    {"passive", "boundary", TDV_INI_CHOICE, OFF(boundary), 0, 0, boundary_modes, 0,
+     "fixed (the outline keeps its vertices; the reference's) | exchange (a boundary "
+     "face whose cell vertex lies outside leaves, a corner past 270 degrees takes one in)"},
     {"t1", "threshold", TDV_INI_DOUBLE, OFF(t1_threshold), 0, 10, NULL, 0,
      "0: exact in-circle criterion; > 0: flip when signed interface length <= value"},
     {"t1", "refractory", TDV_INI_INT, OFF(t1_refractory), 0, 1e9, NULL, 0,
@@ -161,6 +165,7 @@ tdv_scene tdv_scene_default(void) {
   sc.passive_rate = TDV_DEFAULT_PASSIVE_RATE;
   sc.ring_rate = TDV_SCENE_RING_RATE_DEFAULT;
   sc.ring = TDV_RING_STATIC;
+  sc.boundary = TDV_BOUNDARY_FIXED;
   sc.t1_threshold = TDV_SCENE_T1_THRESHOLD_DEFAULT;
   sc.t1_refractory = TDV_SCENE_T1_REFRACTORY_DEFAULT;
   sc.relax = TDV_DEFAULT_RELAX;
@@ -238,6 +243,11 @@ static tdv_status validate(const tdv_scene *sc, tdv_err *err) {
                     sc->path, sc->duration, steps, sc->dt);
   if (sc->initial_kind == TDV_INITIAL_FILE && sc->file[0] == '\0')
     return TDV_FAIL(err, TDV_EPARSE, "scene %s: [initial] kind = file needs [initial] file",
+                    sc->path);
+  if (sc->boundary == TDV_BOUNDARY_EXCHANGE && sc->cells_model == TDV_CELLS_ELASTIC)
+    return TDV_FAIL(err, TDV_EPARSE,
+                    "scene %s: [passive] boundary = exchange needs [cells] model = voronoi (the "
+                    "elastic cell vertices of a face that enters are not defined)",
                     sc->path);
   if (sc->elastic_only_where[0] && sc->cells_model != TDV_CELLS_ELASTIC)
     return TDV_FAIL(err, TDV_EPARSE, "scene %s: %s needs [cells] model = elastic", sc->path,

@@ -11,6 +11,7 @@
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "internal.h"
 #include "tdv/tdv_ltc.h"
@@ -274,6 +275,10 @@ static tdv_status faces(const tdv_mesh *m, const tdv_geom *geo, int q_only, tdv_
     const double *p[3] = {xy[0], xy[1], xy[2]};
     tdv_idx h = m->face_he[f];
     tdv_status st;
+    if (!tdv_mesh_face_live(m, f)) { /* a free slot: no triangle */
+      memset(&out[f], 0, sizeof out[f]);
+      continue;
+    }
     for (int k = 0; k < 3; k++, h = m->he_next[h]) {
       xy[k][0] = m->x[m->he_orig[h]];
       xy[k][1] = m->y[m->he_orig[h]];

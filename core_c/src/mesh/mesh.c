@@ -2,7 +2,7 @@
  * mesh.c -- the half-edge tension triangulation: build from a triangle list,
  * clone, free, the edge flip, kites, edge lengths and canonical triangles.
  *
- * The only writer of topology (tdv_mesh.h).  Invariants are checked by
+ * With mesh_exchange.c the only writer of topology (tdv_mesh.h).  Invariants are checked by
  * mesh_check.c; this file keeps them.  Does not decide flips (t1.c) and does
  * not touch positions after the build.
  */
@@ -11,13 +11,14 @@
 #include <string.h>
 
 #include "internal.h"
+#include "mesh_internal.h"
 #include "tdv/tdv_mesh.h"
 
 /* ---- allocation --------------------------------------------------------- */
 
 /* Allocate the struct and every array for the given counts (all zero).
  * NULL with err filled on failure, nothing leaked. */
-static tdv_mesh *mesh_new(tdv_idx nv, tdv_idx ne, tdv_idx nf, tdv_err *err) {
+tdv_mesh *tdvi_mesh_new(tdv_idx nv, tdv_idx ne, tdv_idx nf, tdv_err *err) {
   tdv_mesh *m = tdvi_calloc(1, sizeof *m, "mesh", err);
   size_t nhe = 2 * (size_t)ne;
   if (!m) return NULL;
@@ -44,7 +45,7 @@ tdv_mesh *tdv_mesh_alloc_empty(tdv_idx nv, tdv_idx ne, tdv_idx nf, tdv_err *err)
              (int)ne, (int)nf);
     return NULL;
   }
-  return mesh_new(nv, ne, nf, err);
+  return tdvi_mesh_new(nv, ne, nf, err);
 }
 
 void tdv_mesh_free(tdv_mesh *m) {
@@ -67,7 +68,7 @@ tdv_mesh *tdv_mesh_clone(const tdv_mesh *m, tdv_err *err) {
     TDV_FAIL(err, TDV_EINVAL, "mesh: clone of NULL");
     return NULL;
   }
-  c = mesh_new(m->nv, m->ne, m->nf, err);
+  c = tdvi_mesh_new(m->nv, m->ne, m->nf, err);
   if (!c) return NULL;
   nhe = 2 * (size_t)m->ne;
   memcpy(c->x, m->x, (size_t)m->nv * sizeof *c->x);
@@ -264,7 +265,7 @@ tdv_mesh *tdv_mesh_alloc(tdv_idx nv, const double *xy, tdv_idx nf,
                         "mesh scratch", err);
   if (!s || !scratch) goto done;
   if (sort_sides(s, nf, tri, &ne, err) != TDV_OK) goto done;
-  m = mesh_new(nv, ne, nf, err);
+  m = tdvi_mesh_new(nv, ne, nf, err);
   if (!m) goto done;
   for (tdv_idx v = 0; v < nv; v++) {
     m->x[v] = xy[2 * v];
@@ -299,8 +300,7 @@ tdv_status tdv_mesh_kite(const tdv_mesh *m, tdv_idx e, tdv_idx k[4],
   return TDV_OK;
 }
 
-/* 1 when an edge joins u and w: walk the outgoing half-edges of u. */
-static int joined(const tdv_mesh *m, tdv_idx u, tdv_idx w) {
+int tdvi_mesh_joined(const tdv_mesh *m, tdv_idx u, tdv_idx w) {
   tdv_idx h = m->vert_he[u];
   do {
     if (tdv_mesh_he_dest(m, h) == w) return 1;
@@ -314,8 +314,7 @@ static void position(const tdv_mesh *m, tdv_idx v, double p[2]) {
   p[1] = m->y[v];
 }
 
-/* Rewire one new face: the cycle h -> p -> q -> h, all on face f. */
-static void set_face(tdv_mesh *m, tdv_idx f, tdv_idx h, tdv_idx p, tdv_idx q) {
+void tdvi_mesh_set_face(tdv_mesh *m, tdv_idx f, tdv_idx h, tdv_idx p, tdv_idx q) {
   m->he_next[h] = p;
   m->he_next[p] = q;
   m->he_next[q] = h;
@@ -349,7 +348,7 @@ tdv_status tdv_mesh_flip(tdv_mesh *m, tdv_idx e, const tdv_geom *geo,
                     (int)e);
   st = tdv_mesh_kite(m, e, k, err);
   if (st != TDV_OK) return st;
-  if (joined(m, k[2], k[3]))
+  if (tdvi_mesh_joined(m, k[2], k[3]))
     return TDV_FAIL(err, TDV_ETOPO,
                     "mesh: flip of edge %d refused: apices %d and %d are "
                     "already joined",
@@ -373,24 +372,26 @@ tdv_status tdv_mesh_flip(tdv_mesh *m, tdv_idx e, const tdv_geom *geo,
   if (m->vert_he[k[1]] == h1) m->vert_he[k[1]] = n0;
   m->he_orig[h0] = k[3];
   m->he_orig[h1] = k[2];
-  set_face(m, f0, h0, p0, n1);
-  set_face(m, f1, h1, p1, n0);
-#ifdef TDV_MESH_CHECK
+  tdvi_mesh_set_face(m, f0, h0, p0, n1);
+  tdvi_mesh_set_face(m, f1, h1, p1, n0);
   /* Topology only: the convexity test above already made both new faces
-   * counter-clockwise, and no other face changed.  A mesh that fails its
-   * check after a flip the tests above allowed is a bug (or an input that
-   * should have been refused at load), never a refusal: TDV_EINTERNAL,
-   * naming the edge. */
-  {
-    tdv_err local;
-    if (tdv_mesh_check(m, NULL, &local) != TDV_OK)
-      return TDV_FAIL(err, TDV_EINTERNAL, "mesh: the flip of edge %d broke the mesh: %.180s",
-                      (int)e, local.msg);
-    return TDV_OK;
-  }
+   * counter-clockwise, and no other face changed. */
+  return tdvi_mesh_changed(m, "the flip of edge", e, err);
+}
+
+tdv_status tdvi_mesh_changed(const tdv_mesh *m, const char *what, tdv_idx id, tdv_err *err) {
+#ifdef TDV_MESH_CHECK
+  tdv_err local;
+  if (tdv_mesh_check(m, NULL, &local) != TDV_OK)
+    return TDV_FAIL(err, TDV_EINTERNAL, "mesh: %s %d broke the mesh: %.180s", what, (int)id,
+                    local.msg);
 #else
-  return TDV_OK;
+  (void)m;
+  (void)what;
+  (void)id;
+  (void)err;
 #endif
+  return TDV_OK;
 }
 
 /* ---- measures and canonical form --------------------------------------- */
@@ -407,16 +408,20 @@ static int triple_cmp(const void *pa, const void *pb) {
   return 0;
 }
 
-void tdv_mesh_canonical_triangles(const tdv_mesh *m, tdv_idx *tri) {
+tdv_idx tdv_mesh_canonical_triangles(const tdv_mesh *m, tdv_idx *tri) {
+  tdv_idx n = 0;
   for (tdv_idx f = 0; f < m->nf; f++) {
     tdv_idx h = m->face_he[f], v[3], r = 0;
+    if (!tdv_mesh_face_live(m, f)) continue;
     for (int k = 0; k < 3; k++) {
       v[k] = m->he_orig[h];
       h = m->he_next[h];
       if (v[k] < v[r]) r = k;
     }
     /* Rotating the cycle keeps it counter-clockwise. */
-    for (int k = 0; k < 3; k++) tri[3 * f + k] = v[(r + k) % 3];
+    for (int k = 0; k < 3; k++) tri[3 * n + k] = v[(r + k) % 3];
+    n++;
   }
-  qsort(tri, (size_t)m->nf, 3 * sizeof *tri, triple_cmp);
+  qsort(tri, (size_t)n, 3 * sizeof *tri, triple_cmp);
+  return n;
 }

@@ -27,6 +27,13 @@ static tdv_status check_ranges(const tdv_mesh *m, tdv_err *err) {
       return TDV_FAIL(err, TDV_ETOPO,
                       "mesh check: half-edge %d: next %d / prev %d out of range",
                       (int)h, (int)m->he_next[h], (int)m->he_prev[h]);
+    if (m->he_orig[h] == TDV_NONE) { /* a free edge slot, in its form */
+      if (m->he_orig[tdv_he_twin(h)] != TDV_NONE || m->he_next[h] != h ||
+          m->he_prev[h] != h || m->he_face[h] != TDV_NONE)
+        return TDV_FAIL(err, TDV_ETOPO, "mesh check: free edge slot %d not in its form",
+                        (int)tdv_he_edge(h));
+      continue;
+    }
     if (!in_range(m->he_orig[h], m->nv))
       return TDV_FAIL(err, TDV_ETOPO,
                       "mesh check: half-edge %d: origin %d out of range", (int)h,
@@ -37,19 +44,26 @@ static tdv_status check_ranges(const tdv_mesh *m, tdv_err *err) {
                       (int)m->he_face[h]);
   }
   for (tdv_idx f = 0; f < m->nf; f++)
-    if (!in_range(m->face_he[f], nhe))
+    if (tdv_mesh_face_live(m, f) && !in_range(m->face_he[f], nhe))
       return TDV_FAIL(err, TDV_ETOPO, "mesh check: face_he[%d] = %d out of range",
                       (int)f, (int)m->face_he[f]);
   return TDV_OK;
 }
 
-/* Per half-edge: twins join two distinct vertices and at least one side has
- * a face; next/prev are inverse; origins agree along next; faces are
+/* Per half-edge of a live edge: twins join two distinct vertices and at
+ * least one side has a live face; next/prev are inverse and live; origins agree along next; faces are
  * 3-cycles holding face_he of their face; faceless half-edges continue into
  * faceless ones; a vertex with a boundary half-edge has it as vert_he. */
 static tdv_status check_half_edges(const tdv_mesh *m, tdv_err *err) {
   for (tdv_idx h = 0; h < 2 * m->ne; h++) {
     tdv_idx t = tdv_he_twin(h), n = m->he_next[h], f = m->he_face[h];
+    if (!tdv_mesh_edge_live(m, tdv_he_edge(h))) continue;
+    if (!tdv_mesh_edge_live(m, tdv_he_edge(n)) || !tdv_mesh_edge_live(m, tdv_he_edge(m->he_prev[h])))
+      return TDV_FAIL(err, TDV_ETOPO, "mesh check: half-edge %d links to a free edge slot",
+                      (int)h);
+    if (f != TDV_NONE && !tdv_mesh_face_live(m, f))
+      return TDV_FAIL(err, TDV_ETOPO, "mesh check: half-edge %d lies in free face slot %d",
+                      (int)h, (int)f);
     if (m->he_orig[h] == m->he_orig[t])
       return TDV_FAIL(err, TDV_ETOPO, "mesh check: edge %d is a loop at vertex %d",
                       (int)tdv_he_edge(h), (int)m->he_orig[h]);
@@ -87,7 +101,7 @@ static tdv_status check_half_edges(const tdv_mesh *m, tdv_err *err) {
                       (int)f, (int)m->face_he[f], (int)h);
   }
   for (tdv_idx f = 0; f < m->nf; f++)
-    if (m->he_face[m->face_he[f]] != f)
+    if (tdv_mesh_face_live(m, f) && m->he_face[m->face_he[f]] != f)
       return TDV_FAIL(err, TDV_ETOPO, "mesh check: face_he[%d] = %d lies in face %d",
                       (int)f, (int)m->face_he[f], (int)m->he_face[m->face_he[f]]);
   return TDV_OK;
@@ -100,11 +114,13 @@ static tdv_status check_half_edges(const tdv_mesh *m, tdv_err *err) {
  * their lengths sum to 2 ne.  The double-edge test is quadratic in the
  * valence, O(ne) for the bounded valences of tissue meshes. */
 static tdv_status check_vertices(const tdv_mesh *m, tdv_err *err) {
-  tdv_idx nhe = 2 * m->ne, total = 0;
+  tdv_idx ne, nf, nhe, total = 0;
+  tdv_mesh_live_counts(m, &ne, &nf);
+  nhe = 2 * ne;
   for (tdv_idx v = 0; v < m->nv; v++) {
     tdv_idx h0 = m->vert_he[v], h = h0, len = 0, nb = 0;
     if (m->he_orig[h0] != v)
-      return TDV_FAIL(err, TDV_ETOPO, "mesh check: vert_he[%d] = %d leaves %d",
+      return TDV_FAIL(err, TDV_ETOPO, "mesh check: vert_he[%d] = %d leaves %d (or is free)",
                       (int)v, (int)h0, (int)m->he_orig[h0]);
     do {
       tdv_idx w = tdv_mesh_he_dest(m, h);
@@ -134,11 +150,13 @@ static tdv_status check_vertices(const tdv_mesh *m, tdv_err *err) {
 }
 
 /* A topological disk: one boundary loop (the first faceless half-edge's loop
- * holds all of them) and Euler characteristic V - E + F = 1. */
+ * holds all of them) and Euler characteristic V - E + F = 1 over the live
+ * edges and faces. */
 static tdv_status check_disk(const tdv_mesh *m, tdv_err *err) {
-  tdv_idx nhe = 2 * m->ne, first = TDV_NONE, nb = 0, len = 0;
+  tdv_idx nhe = 2 * m->ne, first = TDV_NONE, nb = 0, len = 0, ne, nf;
+  tdv_mesh_live_counts(m, &ne, &nf);
   for (tdv_idx h = 0; h < nhe; h++)
-    if (m->he_face[h] == TDV_NONE) {
+    if (m->he_face[h] == TDV_NONE && tdv_mesh_edge_live(m, tdv_he_edge(h))) {
       if (first == TDV_NONE) first = h;
       nb++;
     }
@@ -150,10 +168,10 @@ static tdv_status check_disk(const tdv_mesh *m, tdv_err *err) {
                     "mesh check: boundary loop of half-edge %d has %d of %d "
                     "boundary half-edges (more than one loop)",
                     (int)first, (int)len, (int)nb);
-  if (m->nv - m->ne + m->nf != 1)
+  if (m->nv - ne + nf != 1)
     return TDV_FAIL(err, TDV_ETOPO,
                     "mesh check: V - E + F = %d - %d + %d != 1 (not a disk)",
-                    (int)m->nv, (int)m->ne, (int)m->nf);
+                    (int)m->nv, (int)ne, (int)nf);
   return TDV_OK;
 }
 
@@ -163,6 +181,7 @@ static tdv_status check_orientation(const tdv_mesh *m, const tdv_geom *geo,
   for (tdv_idx f = 0; f < m->nf; f++) {
     tdv_idx h = m->face_he[f], v[3];
     double p[3][2];
+    if (!tdv_mesh_face_live(m, f)) continue;
     for (int k = 0; k < 3; k++) {
       v[k] = m->he_orig[h];
       p[k][0] = m->x[v[k]];

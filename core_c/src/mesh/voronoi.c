@@ -23,6 +23,10 @@ tdv_status tdv_voronoi_vertices(const tdv_mesh *m, const tdv_geom *geo,
     double p[3][2];
     tdv_err sub = {TDV_OK, NULL, 0, ""};
     tdv_status st;
+    if (!tdv_mesh_face_live(m, f)) { /* a free slot: no cell vertex */
+      cc[2 * f] = cc[2 * f + 1] = 0.0;
+      continue;
+    }
     for (int k = 0; k < 3; k++) {
       position(m, m->he_orig[h], p[k]);
       h = m->he_next[h];
@@ -102,6 +106,10 @@ double tdv_voronoi_interface_length(const tdv_mesh *m, tdv_idx e) {
 tdv_status tdv_voronoi_interface_lengths(const tdv_mesh *m, double *ell,
                                          tdv_err *err) {
   for (tdv_idx e = 0; e < m->ne; e++) {
+    if (!tdv_mesh_edge_live(m, e)) {
+      ell[e] = 0.0; /* a free slot: no interface */
+      continue;
+    }
     for (tdv_idx h = 2 * e; h <= 2 * e + 1; h++) {
       int deg;
       side_cot(m, h, &deg);
