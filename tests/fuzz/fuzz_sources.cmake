@@ -18,6 +18,7 @@ set(TDV_FUZZ_ini_SOURCES
     ${tdv_src}/dynamics/elastic_cells.c
     ${tdv_src}/mesh/mesh.c
     ${tdv_src}/mesh/mesh_check.c
+    ${tdv_src}/mesh/mesh_exchange.c
     ${tdv_src}/dynamics/fields.c
     ${tdv_src}/mesh/voronoi.c)
 set(TDV_FUZZ_mesh_SOURCES
@@ -28,6 +29,7 @@ set(TDV_FUZZ_mesh_SOURCES
     ${tdv_src}/common/status.c
     ${tdv_src}/mesh/mesh.c
     ${tdv_src}/mesh/mesh_check.c
+    ${tdv_src}/mesh/mesh_exchange.c
     ${tdv_src}/dynamics/fields.c
     ${tdv_src}/mesh/voronoi.c)
 set(TDV_FUZZ_series_SOURCES
