@@ -6,7 +6,8 @@
  * gsl_rng (mt19937, seeded from [run] seed), the workspaces of every stage
  * and a copy of the last good state.  One step is, in this order (written
  * once, in sim.c): tension feedback -> flattening -> relaxation of the
- * intrinsic tensions -> T1 stage -> gauge.  Cell vertices (the Voronoi dual)
+ * intrinsic tensions -> T1 stage -> boundary exchange ([passive] boundary =
+ * exchange only, tdv_exchange.h) -> gauge.  Cell vertices (the Voronoi dual)
  * are a function of the tension triangulation alone and are built when a
  * step is measured or written.  A failed step restores the state before it,
  * which the caller may then measure and write (the `tdv run` program does,
@@ -97,7 +98,8 @@ void tdv_sim_free(tdv_sim *s);
  *  not positive definite, or a face inverted or flat after it, named),
  *  TDV_EBRIDGE, TDV_ENOMEM (the bridge's solver); relax TDV_ERANGE; t1
  *  TDV_ENOCONV (a flip cycle), TDV_EDEGEN (a flat kite face), TDV_ERANGE;
- *  gauge TDV_EDEGEN, TDV_ERANGE; TDV_EINVAL for inconsistent inputs in any
+ *  exchange TDV_EINTERNAL (a mesh check after a change failed, with
+ *  TDV_MESH_CHECK); gauge TDV_EDEGEN, TDV_ERANGE; TDV_EINVAL for inconsistent inputs in any
  *  stage. */
 tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err);
 

@@ -113,10 +113,8 @@ static tdv_status check_half_edges(const tdv_mesh *m, tdv_err *err) {
  * of all vertices are disjoint, so they cover every half-edge exactly when
  * their lengths sum to 2 ne.  The double-edge test is quadratic in the
  * valence, O(ne) for the bounded valences of tissue meshes. */
-static tdv_status check_vertices(const tdv_mesh *m, tdv_err *err) {
-  tdv_idx ne, nf, nhe, total = 0;
-  tdv_mesh_live_counts(m, &ne, &nf);
-  nhe = 2 * ne;
+static tdv_status check_vertices(const tdv_mesh *m, tdv_idx ne, tdv_err *err) {
+  tdv_idx nhe = 2 * ne, total = 0;
   for (tdv_idx v = 0; v < m->nv; v++) {
     tdv_idx h0 = m->vert_he[v], h = h0, len = 0, nb = 0;
     if (m->he_orig[h0] != v)
@@ -152,9 +150,8 @@ static tdv_status check_vertices(const tdv_mesh *m, tdv_err *err) {
 /* A topological disk: one boundary loop (the first faceless half-edge's loop
  * holds all of them) and Euler characteristic V - E + F = 1 over the live
  * edges and faces. */
-static tdv_status check_disk(const tdv_mesh *m, tdv_err *err) {
-  tdv_idx nhe = 2 * m->ne, first = TDV_NONE, nb = 0, len = 0, ne, nf;
-  tdv_mesh_live_counts(m, &ne, &nf);
+static tdv_status check_disk(const tdv_mesh *m, tdv_idx ne, tdv_idx nf, tdv_err *err) {
+  tdv_idx nhe = 2 * m->ne, first = TDV_NONE, nb = 0, len = 0;
   for (tdv_idx h = 0; h < nhe; h++)
     if (m->he_face[h] == TDV_NONE && tdv_mesh_edge_live(m, tdv_he_edge(h))) {
       if (first == TDV_NONE) first = h;
@@ -199,11 +196,13 @@ static tdv_status check_orientation(const tdv_mesh *m, const tdv_geom *geo,
 tdv_status tdv_mesh_check(const tdv_mesh *m, const tdv_geom *geo,
                           tdv_err *err) {
   tdv_status st;
+  tdv_idx ne, nf;
   if (!m) return TDV_FAIL(err, TDV_ETOPO, "mesh check: NULL mesh");
   if ((st = check_ranges(m, err)) != TDV_OK) return st;
   if ((st = check_half_edges(m, err)) != TDV_OK) return st;
-  if ((st = check_vertices(m, err)) != TDV_OK) return st;
-  if ((st = check_disk(m, err)) != TDV_OK) return st;
+  tdv_mesh_live_counts(m, &ne, &nf); /* ids in range: checked above */
+  if ((st = check_vertices(m, ne, err)) != TDV_OK) return st;
+  if ((st = check_disk(m, ne, nf, err)) != TDV_OK) return st;
   if (geo && geo->orient2d) return check_orientation(m, geo, err);
   return TDV_OK;
 }
