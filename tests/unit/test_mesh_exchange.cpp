@@ -198,6 +198,48 @@ TEST_CASE("a corner past 3 pi / 2 takes a face in; a convex corner or a joined p
   CHECK(std::string(err.msg).find("already joined") != std::string::npos);
 }
 
+TEST_CASE("an entry whose face would cover another part of the outline is refused",
+          "[unit][mesh][exchange]") {
+  // The hexagon less one face, and an arm that leaves the fan along its rim
+  // edge 1-2, runs round to the right and below, and pokes its tip 11 into
+  // the missing triangle (0, 1, 6):
+  //   7 = (2, 0), 8 = (1, -0.6), 9 = (2, -1.2), 10 = (0.9, -0.9),
+  //   11 = (0.6, -0.35); faces (1, 7, 2), (1, 8, 7), (8, 9, 7), (8, 10, 9),
+  //   (10, 8, 11).
+  // Vertex 0's corner is still 300 degrees and its face acute, so the
+  // local criterion wants the entry; the face would cover vertex 11.
+  tdvt::tri_list t = hexagon_less_one();
+  t.xy.insert(t.xy.end(), {2, 0, 1, -0.6, 2, -1.2, 0.9, -0.9, 0.6, -0.35});
+  t.tri.insert(t.tri.end(), {1, 7, 2, 1, 8, 7, 8, 9, 7, 8, 10, 9, 10, 8, 11});
+  tdv_err err{};
+  tdv_geom g = tdvt::exact_geom();
+  mesh_ptr built = tdvt::build(t, &err);
+  REQUIRE(built);
+  REQUIRE(tdv_mesh_check(built.get(), &g, &err) == TDV_OK);
+  mesh_ptr m(tdv_mesh_reserve(built.get(), 1, 1, &err));
+  REQUIRE(m);
+  CHECK(tdv_exchange_entry_wanted(m.get(), 0, &g) == 1);
+  CHECK(tdv_mesh_enter(m.get(), 0, &g, nullptr, nullptr, &err) == TDV_EDEGEN);
+  CHECK(std::string(err.msg).find("overlapping") != std::string::npos);
+  // The arm's inner corner at 8 (four faces, 302 degrees) is the other
+  // vertex that wants a face, the face of 1, 8 and 11 (58 degrees at 8),
+  // which covers nothing: the stage refuses 0 and lets 8 in.
+  for (tdv_idx v = 1; v < m->nv; v++)
+    CHECK(tdv_exchange_entry_wanted(m.get(), v, &g) == (v == 8 ? 1 : 0));
+  tdvt::fields_ptr f(tdv_fields_alloc(2 * m->ne, &err));
+  REQUIRE(f);
+  std::vector<unsigned char> ring(m->nf, 0);
+  std::vector<int64_t> last(m->ne, 0);
+  tdv_exchange_report rep{};
+  REQUIRE(tdv_exchange_stage(m.get(), f.get(), ring.data(), last.data(), &g, &rep, &err) ==
+          TDV_OK);
+  CHECK(rep.refused == 1);
+  CHECK(rep.entries == 1);
+  REQUIRE(tdv_mesh_check(m.get(), &g, &err) == TDV_OK);
+  CHECK(tdv_mesh_vertex_boundary(m.get(), 0));
+  CHECK_FALSE(tdv_mesh_vertex_boundary(m.get(), 8));
+}
+
 TEST_CASE("the exchange stage: one exit, one entry, the new face's tensions and ring",
           "[unit][exchange]") {
   tdv_err err{};
