@@ -255,6 +255,49 @@ TEST_CASE("elastic: the Voronoi limit", "[unit][elastic]") {
   }
 }
 
+TEST_CASE("elastic: a solve fixes the translation gauge of its null mode", "[unit][elastic]") {
+  // Without walls E is exactly invariant under a common translation of the
+  // free cell vertices (with slip walls along x): a solve ends with their
+  // mean at their faces' circumcentres' mean along those directions, so a
+  // warm start translated by 10^6 (an ulp of 10^6 is 1.2e-10, enough
+  // digits left) gives the untranslated solution within the tolerance,
+  // and round-off cannot carry the cells away step after step (a reduced
+  // Fig. 6 run's went 10^12 away in 450 steps before this).
+  patch p = make_patch(9, 8, 0.12, 3);
+  tdv_geom geo = tdvt::exact_geom();
+  tdv_err err{};
+  const std::vector<int> fr = free_faces(p.m.get());
+  for (int walls : {TDV_WALLS_NONE, TDV_WALLS_SLIP_Y}) {
+    INFO("walls " << walls);
+    tdv_elastic_opts o = tdv_elastic_opts_default();
+    o.iso = 0.3;
+    o.walls = walls;
+    o.wall_position = 2.0;
+    tdv_elastic_problem pr = {p.m.get(), p.ring.data(), nullptr, &o};
+    std::vector<double> a(p.cc), b(p.cc);
+    REQUIRE(tdv_elastic_solve(p.ws.get(), &pr, &geo, a.data(), nullptr, &err) == TDV_OK);
+    double mean[2] = {0, 0};
+    int n = 0;
+    for (tdv_idx f = 0; f < p.m->nf; f++)
+      if (fr[f]) {
+        mean[0] += a[2 * f] - p.cc[2 * f];
+        mean[1] += a[2 * f + 1] - p.cc[2 * f + 1];
+        n++;
+      }
+    CHECK(std::fabs(mean[0] / n) < 1e-12);
+    if (walls == TDV_WALLS_NONE) CHECK(std::fabs(mean[1] / n) < 1e-12);
+    for (tdv_idx f = 0; f < p.m->nf; f++)
+      if (fr[f]) {
+        b[2 * f] += 1e6;
+        if (walls == TDV_WALLS_NONE) b[2 * f + 1] -= 1e6;
+      }
+    REQUIRE(tdv_elastic_solve(p.ws.get(), &pr, &geo, b.data(), nullptr, &err) == TDV_OK);
+    double worst = 0;
+    for (size_t i = 0; i < a.size(); i++) worst = std::max(worst, std::fabs(a[i] - b[i]));
+    CHECK(worst < 10 * o.tol);
+  }
+}
+
 TEST_CASE("elastic: an isogonal displacement leaves the angle penalty unchanged",
           "[unit][elastic]") {
   // Every cell vertex moved by sum over its face's corners i of

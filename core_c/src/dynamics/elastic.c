@@ -687,6 +687,43 @@ static tdv_status fixed_faces(const tdv_elastic_ws *ws, const tdv_mesh *m, const
   return TDV_OK;
 }
 
+/* The energy is exactly invariant under a common translation of the
+   free cell vertices (without walls; along x with slip walls): a null
+   mode the damped steps leave to round-off, and round-off along it grows
+   with the distance gone, as the differences lose digits (a reduced
+   Fig. 6 run had its cell vertices 10^12 away from its tension vertices
+   after 450 steps, an ulp there above tol, and its solves stalled).  So
+   each solution is centred: the free cell vertices' mean set to that of
+   their faces' circumcentres along the free directions (the Voronoi
+   tiling's gauge: in the Voronoi limit the circumcentres stay). */
+static tdv_status centre(const tdv_elastic_ws *ws, const tdv_elastic_problem *p,
+                         const tdv_geom *geo, double *r, tdv_err *err) {
+  const tdv_mesh *m = p->m;
+  double shift[2] = {0.0, 0.0};
+  if (p->opt->walls == TDV_WALLS_PINNED) return TDV_OK;
+  for (tdv_idx f = 0; f < m->nf; f++) {
+    tdv_idx h = m->face_he[f];
+    double pt[3][2], cc[2];
+    tdv_status st;
+    if (ws->unknown[f] == TDV_NONE) continue;
+    for (int k = 0; k < 3; k++, h = m->he_next[h]) {
+      pt[k][0] = m->x[m->he_orig[h]];
+      pt[k][1] = m->y[m->he_orig[h]];
+    }
+    if ((st = geo->circumcenter(pt[0], pt[1], pt[2], cc, err)) != TDV_OK) return st;
+    shift[0] += cc[0] - r[2 * f];
+    shift[1] += cc[1] - r[2 * f + 1];
+  }
+  shift[0] /= (double)ws->nunknown;
+  shift[1] = p->opt->walls == TDV_WALLS_NONE ? shift[1] / (double)ws->nunknown : 0.0;
+  for (tdv_idx f = 0; f < m->nf; f++)
+    if (ws->unknown[f] != TDV_NONE) {
+      r[2 * f] += shift[0];
+      r[2 * f + 1] += shift[1];
+    }
+  return TDV_OK;
+}
+
 tdv_status tdv_elastic_solve(tdv_elastic_ws *ws, const tdv_elastic_problem *p, const tdv_geom *geo,
                              double *r, tdv_elastic_report *rep, tdv_err *err) {
   double F = 0.0, damping = LM_DAMPING_START, step = INFINITY;
@@ -747,6 +784,7 @@ tdv_status tdv_elastic_solve(tdv_elastic_ws *ws, const tdv_elastic_problem *p, c
       damping *= 10;
     }
   }
+  if (st == TDV_OK) st = centre(ws, p, geo, r, err);
   if (st != TDV_OK) return st;
   if (rep) {
     rep->energy = F / (double)ws->ncell;
