@@ -315,10 +315,10 @@ TEST_CASE("oom: the elastic model's allocations, each failed in turn", "[unit][o
           return ws != nullptr;
         }) >= 15);
   // Whole elastic simulations (the first cell-shape solve is part of
-  // tdv_sim_alloc): free, pinned and slip walls, lattice and hard disks.
+  // tdv_sim_alloc): free, pinned and slip walls (the initial condition's
+  // own allocations are the first test case's).
   const std::vector<std::pair<int, std::vector<std::string>>> scenes = {
       {TDV_INITIAL_LATTICE, {}},
-      {TDV_INITIAL_HARD_DISKS, {}},
       {TDV_INITIAL_LATTICE, {"walls.kind=pinned"}},
       {TDV_INITIAL_LATTICE, {"walls.kind=slip_y", "walls.position=2"}}};
   for (const auto &s : scenes) {
