@@ -1,8 +1,8 @@
 #!/bin/sh
 # pinned_walls.sh OUT [TDV] [DURATION] -- where the T1s of a patch with
 # pinned walls happen (docs/elastic.md, "Pinned walls").  For seeds 1 and 2
-# it runs the elastic model on a sheared lattice (40 x 26, s = 0.2, the
-# default scene otherwise, [output] events = 1) twice, free and with
+# it runs the elastic model with its defaults on a sheared lattice (40 x 26,
+# noise 0.1, s = 0.2, [output] events = 1) twice, free and with
 # [walls] kind = pinned, for DURATION tau (default 1), one process at a
 # time, into OUT/<free|pinned>_<seed>/, and one step of the TDV model from
 # the same seed for the initial mesh (OUT/init_<seed>/final.mesh).
@@ -18,25 +18,27 @@ set -eu
 out=${1:?usage: pinned_walls.sh OUT [TDV] [DURATION]}
 tdv=${2:-build/release/tdv}
 duration=${3:-1}
-common="--set output.pictures=0 --set output.events=1 --set initial.shear=0.2 --set run.output_every=20"
 mkdir -p "$out"
 
+# scene SEED DURATION EVERY: the lattice scene (the TDV model; the elastic
+# sections are added below).
+scene() {
+  printf '[run]\nseed = %s\nduration = %s\noutput_every = %s\n' "$1" "$2" "$3"
+  printf '[initial]\nnx = 40\nny = 26\nshear = 0.2\n[output]\npictures = 0\nevents = 1\n'
+}
+
 for seed in 1 2; do
-  # shellcheck disable=SC2086 # $common is a list of arguments
-  "$tdv" run cases/default.ini --out "$out/init_$seed" $common --set run.seed="$seed" \
-    --set run.duration=0.005 2>/dev/null
+  scene "$seed" 0.005 1 >"$out/init_$seed.ini"
+  "$tdv" run "$out/init_$seed.ini" --out "$out/init_$seed" 2>/dev/null
   for walls in free pinned; do
-    scene=$out/${walls}_$seed.ini
-    { cat cases/default.ini; printf '[cells]\nmodel = elastic\n'
-      [ "$walls" = pinned ] && printf '[walls]\nkind = pinned\n'; } >"$scene"
-    # shellcheck disable=SC2086
-    "$tdv" run "$scene" --out "$out/${walls}_$seed" $common --set run.seed="$seed" \
-      --set run.duration="$duration" 2>/dev/null || [ $? -eq 1 ]
+    { scene "$seed" "$duration" 20; printf '[cells]\nmodel = elastic\n'
+      if [ "$walls" = pinned ]; then printf '[walls]\nkind = pinned\n'; fi; } >"$out/${walls}_$seed.ini"
+    "$tdv" run "$out/${walls}_$seed.ini" --out "$out/${walls}_$seed" 2>/dev/null || [ $? -eq 1 ]
   done
 done
 
-echo "| seed | band (distance from the outline) | cells in band | T1s free | T1s pinned | pinned / free | flip-backs free | flip-backs pinned | up to t |"
-echo "|---|---|---|---|---|---|---|---|---|"
+echo "| seed | band | vertices | T1s free | T1s pinned | pinned / free | irreversible free | irreversible pinned | pinned / free | up to t |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
 for seed in 1 2; do
   end() { tail -n 1 "$out/$1_$seed/series.csv" | cut -d, -f2; }
   awk -v seed="$seed" -v tf="$(end free)" -v tp="$(end pinned)" '
@@ -62,16 +64,24 @@ for seed in 1 2; do
       for (i = 4; i <= 7; i++) if (dist[$i] < d) d = dist[$i]
       ab = ($4 < $5) ? $4 "-" $5 : $5 "-" $4
       cd = ($6 < $7) ? $6 "-" $7 : $7 "-" $6
-      key = file SUBSEP $3
-      back = (key in last && last[key] == ab)
-      last[key] = cd
-      n[file, d]++; nb_back[file, d] += back
+      n[file, d]++
+      # Per edge a stack of its diagonals; a flip back to the one before
+      # cancels the flip that left it (the reference deletes A-B-A pairs).
+      e = file SUBSEP $3
+      if (!((e, 0) in diag)) { diag[e, 0] = ab; depth[e] = 0; edges[e] = 1 }
+      if (depth[e] > 0 && diag[e, depth[e] - 1] == cd) depth[e]--
+      else { depth[e]++; diag[e, depth[e]] = cd; band[e, depth[e]] = d }
     }
     END {
-      for (d = 0; d <= 6; d++) {
-        f = n[2, d] + 0; p = n[3, d] + 0
-        printf "| %s | %s | %d | %d | %d | %s | %d | %d | %.3f |\n", seed, (d == 6 ? ">= 6" : d),
-               cells[d], f, p, (f ? sprintf("%.2f", p / f) : "-"), nb_back[2, d], nb_back[3, d], tend
+      for (e in edges) { split(e, fe, SUBSEP); for (k = 1; k <= depth[e]; k++) kept[fe[1], band[e, k]]++ }
+      for (d = 0; d <= 7; d++) {     # 7: the whole patch
+        f = 0; p = 0; fk = 0; pk = 0
+        for (b = (d == 7 ? 0 : d); b <= (d == 7 ? 6 : d); b++) {
+          f += n[2, b]; p += n[3, b]; fk += kept[2, b]; pk += kept[3, b]; v += (d == 7 ? 0 : cells[b])
+        }
+        printf "| %s | %s | %d | %d | %d | %s | %d | %d | %s | %.3f |\n", seed,
+               (d == 7 ? "all" : d == 6 ? ">= 6" : d), (d == 7 ? nq : cells[d]), f, p,
+               (f ? sprintf("%.2f", p / f) : "-"), fk, pk, (fk ? sprintf("%.2f", pk / fk) : "-"), tend
       }
     }' "$out/init_$seed/final.mesh" "$out/free_$seed/events.csv" "$out/pinned_$seed/events.csv"
 done
