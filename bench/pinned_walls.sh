@@ -10,10 +10,10 @@
 # the least graph distance of its four vertices a, b, c, d from the outline
 # in the initial mesh (the outline's vertices never change; distance 1: a
 # vertex of a pinned cell), and the T1s of both runs are counted band by
-# band up to the earlier of the two runs' last rows, with their ratio;
-# "flip-backs" are flips that undo the edge's previous flip (A-B -> C-D ->
-# A-B), which the reference's irreversible-T1 count removes
-# (reference_code.md §7).
+# band up to the earlier of the two runs' last rows, with their ratio: every
+# flip, and the irreversible ones (a flip of an edge back to its diagonal
+# before cancels the flip that left it, as the reference's count deletes
+# A-B-A pairs, reference_code.md §7).  Row "all": the whole patch.
 set -eu
 out=${1:?usage: pinned_walls.sh OUT [TDV] [DURATION]}
 tdv=${2:-build/release/tdv}
