@@ -89,7 +89,8 @@ tdv_mesh *tdv_mesh_alloc(tdv_idx nv, const double *xy /* [2nv] */, tdv_idx nf,
  *  failure: TDV_EINVAL for nv < 3, ne < 3 or nf < 1, TDV_ENOMEM. */
 tdv_mesh *tdv_mesh_alloc_empty(tdv_idx nv, tdv_idx ne, tdv_idx nf, tdv_err *err);
 
-/** Deep copy; NULL on failure: TDV_EINVAL (NULL m), TDV_ENOMEM. */
+/** Deep copy (free slots included; tdv_mesh_reserve with none added);
+ *  NULL on failure: TDV_EINVAL (NULL m), TDV_ENOMEM. */
 tdv_mesh *tdv_mesh_clone(const tdv_mesh *m, tdv_err *err);
 
 /** Free; NULL is a no-op. */

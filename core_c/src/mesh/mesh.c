@@ -62,24 +62,11 @@ void tdv_mesh_free(tdv_mesh *m) {
 }
 
 tdv_mesh *tdv_mesh_clone(const tdv_mesh *m, tdv_err *err) {
-  tdv_mesh *c;
-  size_t nhe;
   if (!m) {
     TDV_FAIL(err, TDV_EINVAL, "mesh: clone of NULL");
     return NULL;
   }
-  c = tdvi_mesh_new(m->nv, m->ne, m->nf, err);
-  if (!c) return NULL;
-  nhe = 2 * (size_t)m->ne;
-  memcpy(c->x, m->x, (size_t)m->nv * sizeof *c->x);
-  memcpy(c->y, m->y, (size_t)m->nv * sizeof *c->y);
-  memcpy(c->vert_he, m->vert_he, (size_t)m->nv * sizeof *c->vert_he);
-  memcpy(c->he_next, m->he_next, nhe * sizeof *c->he_next);
-  memcpy(c->he_prev, m->he_prev, nhe * sizeof *c->he_prev);
-  memcpy(c->he_orig, m->he_orig, nhe * sizeof *c->he_orig);
-  memcpy(c->he_face, m->he_face, nhe * sizeof *c->he_face);
-  memcpy(c->face_he, m->face_he, (size_t)m->nf * sizeof *c->face_he);
-  return c;
+  return tdv_mesh_reserve(m, 0, 0, err); /* the same arrays, no free slot added */
 }
 
 /* ---- build from triangles ---------------------------------------------- */

@@ -21,6 +21,12 @@ void tdv_mesh_live_counts(const tdv_mesh *m, tdv_idx *ne, tdv_idx *nf) {
   *nf = b;
 }
 
+/* Half-edge b follows a (along a face or the boundary loop). */
+static void link(tdv_mesh *m, tdv_idx a, tdv_idx b) {
+  m->he_next[a] = b;
+  m->he_prev[b] = a;
+}
+
 /* Edge slot e free: no origin, no face, next and prev itself. */
 static void free_edge(tdv_mesh *m, tdv_idx e) {
   for (tdv_idx h = 2 * e; h <= 2 * e + 1; h++) {
@@ -34,7 +40,7 @@ tdv_mesh *tdv_mesh_reserve(const tdv_mesh *m, tdv_idx extra_edges, tdv_idx extra
   tdv_mesh *c;
   size_t nhe;
   if (!m || extra_edges < 0 || extra_faces < 0 ||
-      (size_t)m->ne + (size_t)extra_edges > (size_t)INT32_MAX / 6 ||
+      (size_t)m->ne + (size_t)extra_edges > (size_t)INT32_MAX / 2 ||
       (size_t)m->nf + (size_t)extra_faces > (size_t)INT32_MAX / 6) {
     TDV_FAIL(err, TDV_EINVAL, "mesh: cannot reserve %d edges and %d faces", (int)extra_edges,
              (int)extra_faces);
@@ -79,12 +85,9 @@ tdv_status tdv_mesh_exit(tdv_mesh *m, tdv_idx e, tdv_idx *face, tdv_err *err) {
                     (int)f, (int)e, (int)c);
   p_b = m->he_prev[h_out];
   n_b = m->he_next[h_out];
-  m->he_next[p_b] = hn;
-  m->he_prev[hn] = p_b;
-  m->he_next[hn] = hp;
-  m->he_prev[hp] = hn;
-  m->he_next[hp] = n_b;
-  m->he_prev[n_b] = hp;
+  link(m, p_b, hn);
+  link(m, hn, hp);
+  link(m, hp, n_b);
   m->he_face[hn] = m->he_face[hp] = TDV_NONE;
   m->vert_he[w] = hn;
   m->vert_he[c] = hp;
@@ -173,10 +176,8 @@ tdv_status tdv_mesh_enter(tdv_mesh *m, tdv_idx v, const tdv_geom *geo, tdv_idx *
   m->he_orig[hin] = c;
   m->he_orig[hout] = a;
   m->he_face[hout] = TDV_NONE;
-  m->he_next[p] = hout;
-  m->he_prev[hout] = p;
-  m->he_next[hout] = n;
-  m->he_prev[n] = hout;
+  link(m, p, hout);
+  link(m, hout, n);
   tdvi_mesh_set_face(m, f, ha, hb, hin);
   m->vert_he[a] = hout;
   if (face) *face = f;
