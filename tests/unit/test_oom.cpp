@@ -71,6 +71,16 @@ int exhaust(const std::function<bool(tdv_err *)> &make) {
   return count;
 }
 
+// exhaust() on tdv_sim_alloc of scene sc: the allocations a whole
+// simulation makes.
+int exhaust_sim_alloc(const tdv_scene &sc, tdv_geom *geo) {
+  return exhaust([&](tdv_err *err) {
+    tdv_sim *sim = tdv_sim_alloc(&sc, geo, err);
+    tdv_sim_free(sim);
+    return sim != nullptr;
+  });
+}
+
 tdv_scene small_scene(int kind) { return tdvt::patch_scene(kind, 8, 6, 0.2, 1); }
 
 } // namespace
@@ -102,12 +112,7 @@ TEST_CASE("every allocation failure is TDV_ENOMEM and leaks nothing", "[unit][oo
   // random number generator (GSL's own allocation).
   tdv_geom geo = tdvt::exact_geom();
   for (int kind : {TDV_INITIAL_LATTICE, TDV_INITIAL_HARD_DISKS}) {
-    const tdv_scene sc = small_scene(kind);
-    CHECK(exhaust([&](tdv_err *err) {
-            tdv_sim *s = tdv_sim_alloc(&sc, &geo, err);
-            tdv_sim_free(s);
-            return s != nullptr;
-          }) >= 20);
+    CHECK(exhaust_sim_alloc(small_scene(kind), &geo) >= 20);
   }
 }
 
@@ -324,11 +329,7 @@ TEST_CASE("oom: the elastic model's allocations, each failed in turn", "[unit][o
   for (const auto &s : scenes) {
     const tdv_scene sc = elastic_scene(s.first, s.second);
     INFO("scene " << s.first << " " << (s.second.empty() ? "" : s.second[0]));
-    CHECK(exhaust([&](tdv_err *err) {
-            tdv_sim *sim = tdv_sim_alloc(&sc, &geo, err);
-            tdv_sim_free(sim);
-            return sim != nullptr;
-          }) >= 35);
+    CHECK(exhaust_sim_alloc(sc, &geo) >= 35);
   }
 }
 
