@@ -81,6 +81,25 @@ int exhaust_sim_alloc(const tdv_scene &sc, tdv_geom *geo) {
   });
 }
 
+// Checks that 60 steps of a simulation of scene sc, each with its row
+// measured, pass no allocation of the core, while T1s happen.
+void check_steps_allocate_nothing(const tdv_scene &sc, tdv_geom *geo) {
+  tdv_err err{};
+  tdvt::sim_ptr sim(tdv_sim_alloc(&sc, geo, &err));
+  REQUIRE(sim);
+  int64_t flips = 0;
+  CHECK(count_allocations([&](tdv_err *e) {
+          tdv_sim_row row;
+          for (int k = 0; k < 60; k++) {
+            if (tdv_sim_step(sim.get(), e) != TDV_OK) return false;
+            if (tdv_sim_measure(sim.get(), &row, e) != TDV_OK) return false;
+          }
+          flips = row.t1_total;
+          return true;
+        }) == 0);
+  CHECK(flips > 0); // T1 stages did work
+}
+
 tdv_scene small_scene(int kind) { return tdvt::patch_scene(kind, 8, 6, 0.2, 1); }
 
 } // namespace
@@ -151,21 +170,7 @@ TEST_CASE("oom: the steps of a run allocate nothing in the core", "[unit][oom]")
   // rows pass no allocation of the core (the bridge's multigrid handle is
   // the bridge's: tdvcg.h says when it allocates).
   tdv_geom geo = tdvt::exact_geom();
-  const tdv_scene sc = small_scene(TDV_INITIAL_LATTICE);
-  tdv_err err{};
-  tdvt::sim_ptr sim(tdv_sim_alloc(&sc, &geo, &err));
-  REQUIRE(sim);
-  int64_t flips = 0;
-  CHECK(count_allocations([&](tdv_err *e) {
-          tdv_sim_row row;
-          for (int k = 0; k < 60; k++) {
-            if (tdv_sim_step(sim.get(), e) != TDV_OK) return false;
-            if (tdv_sim_measure(sim.get(), &row, e) != TDV_OK) return false;
-          }
-          flips = row.t1_total;
-          return true;
-        }) == 0);
-  CHECK(flips > 0); // T1 stages did work
+  check_steps_allocate_nothing(small_scene(TDV_INITIAL_LATTICE), &geo);
 }
 
 TEST_CASE("oom: reading and writing files, kites", "[unit][oom]") {
@@ -343,21 +348,8 @@ TEST_CASE("oom: the steps of an elastic run allocate nothing in the core",
     INFO("walls " << walls);
     std::vector<std::string> set;
     if (*walls) set.push_back(walls);
-    const tdv_scene sc = elastic_scene(TDV_INITIAL_LATTICE, set);
-    tdv_err err{};
-    tdvt::sim_ptr sim(tdv_sim_alloc(&sc, &geo, &err));
-    REQUIRE(sim);
-    int64_t flips = 0;
-    CHECK(count_allocations([&](tdv_err *e) {
-            tdv_sim_row row;
-            for (int k = 0; k < 60; k++) {
-              if (tdv_sim_step(sim.get(), e) != TDV_OK) return false;
-              if (tdv_sim_measure(sim.get(), &row, e) != TDV_OK) return false;
-            }
-            flips = row.t1_total;
-            return true;
-          }) == 0);
-    CHECK(flips > 0); // T1s changed the model's pattern
+    // T1s change the model's pattern.
+    check_steps_allocate_nothing(elastic_scene(TDV_INITIAL_LATTICE, set), &geo);
   }
 }
 
