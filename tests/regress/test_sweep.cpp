@@ -110,9 +110,10 @@ TEST_CASE("sweep: failed and invalid points are rows with status and message and
 
 TEST_CASE("sweep: a killed sweep loses nothing: its stopped runs resume to the same bytes",
           "[regress][sweep]") {
-  // SIGTERM reaches the sweep while its first runs are under way (their
-  // series.csv has rows); the running children get SIGTERM, stop and
-  // checkpoint; the sweep exits 3.  Run again, the sweep resumes them, and
+  // SIGTERM reaches the sweep while its first two runs (--jobs 2 starts
+  // p0_r0 and p0_r1) are both under way (their series.csv has rows, so
+  // neither is still starting on a loaded machine); the running children
+  // get SIGTERM, stop and checkpoint; the sweep exits 3.  Run again, the sweep resumes them, and
   // every output equals that of a sweep never killed.
   const std::string file = write_sweep("kill", tdvt::sweep::base(3.0, 12, 10, 50) +
                                                    "[sweep]\ninitial.shear = 0.1, 0.3\n"
@@ -123,7 +124,8 @@ TEST_CASE("sweep: a killed sweep loses nothing: its stopped runs resume to the s
   REQUIRE(tdv("sweep " + file + " --out " + whole + " --jobs 2", "kill_whole").status == 0);
   const int pid = tdvt::start_tdv({"sweep", file, "--out", part, "--jobs", "2"}, part + "_io");
   REQUIRE(pid > 0);
-  while (tdvt::count_lines(part + "/runs/p0_r0/series.csv") < 3) usleep(1000);
+  for (const char *run : {"p0_r0", "p0_r1"})
+    while (tdvt::count_lines(part + "/runs/" + run + "/series.csv") < 3) usleep(1000);
   REQUIRE(kill(pid, SIGTERM) == 0);
   CHECK(tdvt::wait_exit(pid) == 3);
   const std::string status = slurp(part + "/runs/p0_r0/status");
