@@ -5,6 +5,14 @@
 # inputs in corpus_<name>/ (corpus/ for ini).
 set(tdv_src ${CMAKE_CURRENT_LIST_DIR}/../../core_c/src)
 set(TDV_FUZZ_TARGETS ini mesh series)
+# The mesh, its checks and its fields: what both the ini (kites) and the
+# mesh harness link.
+set(tdv_fuzz_mesh_sources
+    ${tdv_src}/mesh/mesh.c
+    ${tdv_src}/mesh/mesh_check.c
+    ${tdv_src}/mesh/mesh_exchange.c
+    ${tdv_src}/dynamics/fields.c
+    ${tdv_src}/mesh/voronoi.c)
 set(TDV_FUZZ_ini_SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/fuzz_ini.c
     ${tdv_src}/common/ini.c
@@ -16,22 +24,14 @@ set(TDV_FUZZ_ini_SOURCES
     ${tdv_src}/dynamics/t1.c
     ${tdv_src}/dynamics/elastic.c
     ${tdv_src}/dynamics/elastic_cells.c
-    ${tdv_src}/mesh/mesh.c
-    ${tdv_src}/mesh/mesh_check.c
-    ${tdv_src}/mesh/mesh_exchange.c
-    ${tdv_src}/dynamics/fields.c
-    ${tdv_src}/mesh/voronoi.c)
+    ${tdv_fuzz_mesh_sources})
 set(TDV_FUZZ_mesh_SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/fuzz_mesh.c
     ${tdv_src}/io/mesh_io.c
     ${tdv_src}/common/file.c
     ${tdv_src}/common/ini.c
     ${tdv_src}/common/status.c
-    ${tdv_src}/mesh/mesh.c
-    ${tdv_src}/mesh/mesh_check.c
-    ${tdv_src}/mesh/mesh_exchange.c
-    ${tdv_src}/dynamics/fields.c
-    ${tdv_src}/mesh/voronoi.c)
+    ${tdv_fuzz_mesh_sources})
 set(TDV_FUZZ_series_SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/fuzz_series.c
     ${CMAKE_CURRENT_LIST_DIR}/../../core_c/app/run_series.c
