@@ -8,8 +8,8 @@
  * block CSR) or the Jacobian (triplets, for the Cholesky path), and the
  * damping and forcing schedules; the sparse linear algebra is the
  * bridge's (geo->spd_solve through a cached handle, or geo->lsq_solve;
- * STYLE §7).  Works on copies of the positions and writes the mesh only
- * on success.
+ * STYLE §7), the predicted start flatten_predict.c's.  Works on copies of
+ * the positions and writes the mesh only on success.
  *
  * Unknowns are interleaved, column 2v = x of vertex v, 2v + 1 = y, so the
  * Hessian has 2x2 blocks along the vertex adjacency.  Residual rows: edges
@@ -21,8 +21,8 @@
 #include <string.h>
 
 #include "defaults.h"
+#include "flatten_internal.h"
 #include "internal.h"
-#include "tdv/tdv_flatten.h"
 
 /* The default gradient tolerance TDV_DEFAULT_GTOL (defaults.h), 1e-10
  * relative to the mean target Lbar.  The
@@ -64,46 +64,6 @@
 
 /* Damping factor applied on each rejected (x10) or accepted (/10) step. */
 #define FLATTEN_DAMPING_FACTOR 10.0
-
-struct tdv_flatten_ws {
-  tdv_idx nv, ne, nf;
-  int32_t nrow, ncol; /* ne + 2 nf residuals, 2 nv unknowns */
-  double *r, *rt;     /* residuals [nrow] at the iterate and the trial */
-  double *g, *gt;     /* gradients [ncol] at the iterate and the trial */
-  double *rhs, *dx;   /* -g and the step [ncol] */
-  double *x, *y;      /* iterate [nv] */
-  double *tx, *ty;    /* trial point [nv] */
-  double *xy;         /* iterate interleaved [ncol], for the multigrid */
-  /* The predictor: the displacement [ncol] (interleaved) of the last
-   * successful solve, valid when moved. */
-  double *motion;
-  int moved;
-  /* The Hessian in block CSR (2x2 blocks): block row v holds v and its
-   * neighbours in ascending order, blocks blk[v] .. blk[v+1]-1. */
-  tdv_idx *blk;       /* [nv + 1] */
-  tdv_idx *nbr, *tag; /* [nv + 2ne] column vertex of each block, and the
-                         half-edge that made it (TDV_NONE: the diagonal) */
-  tdv_idx *slot;      /* [2ne] block of half-edge h in the row of its origin,
-                         counted from blk[origin] */
-  tdv_idx *dslot;     /* [nv] the diagonal block of each row, likewise */
-  double *vals;       /* [4 (nv + 2ne)] blocks (xx, xy, yx, yy), the
-                         damping included */
-  /* The Jacobian as triplets for the Cholesky path, allocated at its first
-   * use: 4 per edge row, 6 per area and anti-collapse row. */
-  size_t tnnz;
-  int32_t *trows, *tcols;
-  double *tvals, *tb;
-  /* The cached solver, allocated at the first multigrid solve through the
-   * table it came from, and freed through the same table. */
-  tdv_spd *spd;
-  tdv_spd *(*spd_alloc)(tdv_err *err);
-  void (*spd_free)(tdv_spd *s);
-  /* The saved state (tdv_flatten_ws_save), allocated at the first save:
-   * tdv_spd_state, vals[4 nb], xy[2 nv], motion[2 nv], moved (one double),
-   * row_ptr[nv + 1], cols[nb], nb = nv + 2 ne (the blocks of every Hessian
-   * of the mesh). */
-  unsigned char *saved;
-};
 
 tdv_flatten_opts tdv_flatten_opts_default(void) {
   tdv_flatten_opts o;
@@ -252,15 +212,13 @@ static double face_area(const tdv_idx v[3], const double *x, const double *y,
                 (x[v[2]] - x[v[0]]) * (y[v[1]] - y[v[0]]));
 }
 
-/* r, g and E = |r|^2 / 2 at positions (x, y): edge residuals
- * r_e = |t_a - t_b| - lbar_e with gradient r_e (u, -u), u the unit vector
- * b -> a; the area pull sqrt(mu_A)(A - A0) and the anti-collapse
- * sqrt(mu_C) relu(c A0 - A), with gradient r dA/dt times sqrt(mu_A) and
- * -sqrt(mu_C).  Returns the id of a zero-length edge (nothing else valid
- * then), or TDV_NONE. */
-static tdv_idx evaluate(const tdv_mesh *m, const double *x, const double *y,
-                        const double *lbar, const tdv_flatten_opts *o,
-                        tdv_flatten_ws *ws, double *r, double *g, double *E) {
+/* Edge residuals r_e = |t_a - t_b| - lbar_e with gradient r_e (u, -u), u
+ * the unit vector b -> a; the area pull sqrt(mu_A)(A - A0) and the
+ * anti-collapse sqrt(mu_C) relu(c A0 - A), with gradient r dA/dt times
+ * sqrt(mu_A) and -sqrt(mu_C). */
+tdv_idx tdvi_flatten_evaluate(const tdv_mesh *m, const double *x, const double *y,
+                              const double *lbar, const tdv_flatten_opts *o,
+                              tdv_flatten_ws *ws, double *r, double *g, double *E) {
   const double sa = sqrt(o->mu_A), sr = sqrt(o->mu_collapse);
   const double floor_A = o->relu_frac * o->A0;
   double s = 0;
@@ -597,7 +555,7 @@ tdv_status tdv_flatten_energy(const tdv_mesh *m, const double *lbar,
   tdv_status st = check_args(m, lbar, opt, ws, &Lbar, err);
   if (st != TDV_OK) return st;
   if (!E) return TDV_FAIL(err, TDV_EINVAL, "flatten: NULL energy");
-  if ((bad = evaluate(m, m->x, m->y, lbar, opt, ws, ws->r, ws->g, &e)) != TDV_NONE)
+  if ((bad = tdvi_flatten_evaluate(m, m->x, m->y, lbar, opt, ws, ws->r, ws->g, &e)) != TDV_NONE)
     return TDV_FAIL(err, TDV_EDEGEN, "flatten: edge %d has zero length", (int)bad);
   *E = e;
   if (grad) memcpy(grad, ws->g, (size_t)ws->ncol * sizeof *grad);
@@ -675,7 +633,7 @@ static tdv_status trial(const tdv_mesh *m, const double *lbar,
     ws->tx[v] = ws->x[v] + ws->dx[2 * v];
     ws->ty[v] = ws->y[v] + ws->dx[2 * v + 1];
   }
-  *accept = evaluate(m, ws->tx, ws->ty, lbar, o, ws, ws->rt, ws->gt, Et) ==
+  *accept = tdvi_flatten_evaluate(m, ws->tx, ws->ty, lbar, o, ws, ws->rt, ws->gt, Et) ==
                 TDV_NONE &&
             isfinite(*Et) &&
             (*Et <= E ||
@@ -709,40 +667,6 @@ static tdv_status prepare_solver(const tdv_geom *geo, const tdv_flatten_opts *o,
   return TDV_OK;
 }
 
-static void swap_ptr(double **a, double **b) {
-  double *t = *a;
-  *a = *b;
-  *b = t;
-}
-
-/* The predictor: the iterate (ws->x, y; r, g, *E, *bad from evaluate)
- * moves to the positions plus the last solve's displacement when E is
- * finite and lower there (or the iterate has a zero-length edge).
- * Between time steps the targets move by about what they moved in the
- * step before, so the minimiser does too: on the default scene the start's
- * max |grad| falls from ~0.1 Lbar (most of it the gauge's rescaling, which
- * every flattening undoes) to ~1e-2 Lbar, one Newton solve of 3-4 fewer
- * (docs/solver.md).  Higher-order extrapolation does not help: at the
- * reference's relaxation (e^-2 per step) the motion's step-to-step change
- * is not smooth. */
-static void predicted_start(const tdv_mesh *m, const double *lbar, const tdv_flatten_opts *o,
-                            tdv_flatten_ws *ws, tdv_idx *bad, double *E) {
-  double Et;
-  for (tdv_idx v = 0; v < ws->nv; v++) {
-    ws->tx[v] = ws->x[v] + ws->motion[2 * v];
-    ws->ty[v] = ws->y[v] + ws->motion[2 * v + 1];
-  }
-  if (evaluate(m, ws->tx, ws->ty, lbar, o, ws, ws->rt, ws->gt, &Et) != TDV_NONE ||
-      !isfinite(Et) || (*bad == TDV_NONE && !(Et < *E)))
-    return;
-  swap_ptr(&ws->x, &ws->tx);
-  swap_ptr(&ws->y, &ws->ty);
-  swap_ptr(&ws->r, &ws->rt);
-  swap_ptr(&ws->g, &ws->gt);
-  *E = Et;
-  *bad = TDV_NONE;
-}
-
 tdv_status tdv_flatten_solve(tdv_mesh *m, const double *lbar,
                              const tdv_geom *geo, const tdv_flatten_opts *o,
                              tdv_flatten_ws *ws, tdv_flatten_report *rep,
@@ -761,9 +685,9 @@ tdv_status tdv_flatten_solve(tdv_mesh *m, const double *lbar,
   for (tdv_idx v = 0; v < m->nv; v++)
     xmax = fmax(xmax, fmax(fabs(m->x[v]), fabs(m->y[v])));
   target = o->gtol * Lbar;
-  bad = evaluate(m, ws->x, ws->y, lbar, o, ws, ws->r, ws->g, &E);
+  bad = tdvi_flatten_evaluate(m, ws->x, ws->y, lbar, o, ws, ws->r, ws->g, &E);
   if (o->predict && ws->moved && (bad != TDV_NONE || max_abs(ws->g, ws->ncol) > target))
-    predicted_start(m, lbar, o, ws, &bad, &E);
+    tdvi_flatten_predicted_start(m, lbar, o, ws, &bad, &E);
   if (bad != TDV_NONE)
     return TDV_FAIL(err, TDV_EDEGEN, "flatten: edge %d has zero length", (int)bad);
   /* The topology is the mesh's, fixed during the call: one pattern; and
@@ -805,10 +729,7 @@ tdv_status tdv_flatten_solve(tdv_mesh *m, const double *lbar,
       lambda *= FLATTEN_DAMPING_FACTOR;
       continue;
     }
-    swap_ptr(&ws->x, &ws->tx);
-    swap_ptr(&ws->y, &ws->ty);
-    swap_ptr(&ws->r, &ws->rt);
-    swap_ptr(&ws->g, &ws->gt);
+    tdvi_flatten_take_trial(ws);
     E = Et;
     fresh = 1;
     full = 1;
@@ -822,11 +743,7 @@ tdv_status tdv_flatten_solve(tdv_mesh *m, const double *lbar,
     return TDV_FAIL(err, TDV_ENOCONV, "flatten: no convergence after %d solves: "
                     "max |grad| %.3g > %.3g, rms edge residual %.3g", it, gmax,
                     target, fin.rms_edge);
-  for (tdv_idx v = 0; v < m->nv; v++) {
-    ws->motion[2 * v] = ws->x[v] - m->x[v];
-    ws->motion[2 * v + 1] = ws->y[v] - m->y[v];
-  }
-  ws->moved = 1;
+  tdvi_flatten_predictor_record(ws, m);
   memcpy(m->x, ws->x, (size_t)m->nv * sizeof *m->x);
   memcpy(m->y, ws->y, (size_t)m->nv * sizeof *m->y);
   return TDV_OK;
@@ -868,8 +785,7 @@ tdv_status tdv_flatten_ws_save(tdv_flatten_ws *ws, const tdv_geom *geo, void **s
     if (!(ws->saved = tdvi_calloc(n, 1, "flatten solver state", err))) return TDV_ENOMEM;
     (void)saved_layout(ws, &vals, &xy, &motion, &ptr, &cols);
   }
-  memcpy(motion, ws->motion, 2 * (size_t)ws->nv * sizeof *motion);
-  motion[2 * ws->nv] = ws->moved;
+  tdvi_flatten_predictor_save(ws, motion);
   if (ws->spd) {
     if (!geo || !geo->spd_save)
       return TDV_FAIL(err, TDV_EINVAL, "flatten: geometry table cannot save the solver");
@@ -894,11 +810,7 @@ tdv_status tdv_flatten_ws_restore(tdv_flatten_ws *ws, const tdv_geom *geo, tdv_e
   if (!ws || !ws->saved)
     return TDV_FAIL(err, TDV_EINVAL, "flatten: no saved solver state to restore");
   (void)saved_layout(ws, &vals, &xy, &motion, &ptr, &cols);
-  if (!(motion[2 * ws->nv] == 0 || motion[2 * ws->nv] == 1))
-    return TDV_FAIL(err, TDV_EINVAL, "flatten: saved predictor flag %g is not 0 or 1",
-                    motion[2 * ws->nv]);
-  memcpy(ws->motion, motion, 2 * (size_t)ws->nv * sizeof *motion);
-  ws->moved = motion[2 * ws->nv] == 1;
+  if ((s = tdvi_flatten_predictor_restore(ws, motion, err)) != TDV_OK) return s;
   memcpy(&st, ws->saved, sizeof st);
   if (st.np == 0 && st.setups == 0) return TDV_OK; /* never solved: nothing to rebuild */
   if (!state_fits(ws, &st))
