@@ -401,11 +401,11 @@ struct tdvcg_spd {
    * rebuild the same hierarchy in another handle (tdvcg_spd_save). */
   std::vector<int32_t> src_ptr, src_col;
   std::vector<double> src_val, src_xy;
-  /* The pattern of the previous call, and for each block the position of
-   * its transpose (the symmetry check); the next pattern's while checked. */
-  std::vector<int32_t> ptr, col, tpos, tpos_new;
-  /* The fine diagonal and its inverse blocks; CG vectors. */
-  std::vector<int32_t> dpos;
+  /* The pattern of the last call that passed the checks, for each block
+   * the position of its transpose (the symmetry check), and the diagonal
+   * blocks; the next pattern's while checked. */
+  std::vector<int32_t> ptr, col, tpos, tpos_new, dpos, dpos_new;
+  /* The fine diagonal's inverse blocks; CG vectors. */
   std::vector<double> dinv, u, r, z, p, q;
 };
 
@@ -509,16 +509,13 @@ tdvcg_status build(tdvcg_spd &s, const bview &K, const double *xy, tdvcg_error *
   return TDVCG_OK;
 }
 
-/* Structure, symmetry and positive diagonal blocks of K; the fine dpos and
- * dinv.  The transpose positions of the symmetry check are kept with the
- * pattern they belong to and recomputed when the pattern differs from the
- * previous call's (the new one is remembered only when K passes every
- * check). */
-tdvcg_status check_matrix(tdvcg_spd &s, int32_t np, const int32_t *ptr,
-                          const int32_t *col, const double *val, tdvcg_error *err) {
-  if (ptr[0] != 0)
-    return tdvcg_fail(err, TDVCG_EINVAL, "spd: row_ptr[0] = %d, not 0", ptr[0]);
-  s.dpos.assign((size_t)np, -1);
+/* The structure of a pattern other than the remembered one: row_ptr
+ * ascending, the columns of each row strictly increasing and in range, a
+ * diagonal block in every row (into s.dpos_new), the pattern symmetric
+ * (the transpose positions into s.tpos_new). */
+tdvcg_status check_pattern(tdvcg_spd &s, int32_t np, const int32_t *ptr,
+                           const int32_t *col, tdvcg_error *err) {
+  s.dpos_new.assign((size_t)np, -1);
   for (int32_t i = 0; i < np; i++) {
     if (ptr[i + 1] < ptr[i])
       return tdvcg_fail(err, TDVCG_EINVAL, "spd: row_ptr decreases at row %d", i);
@@ -527,53 +524,68 @@ tdvcg_status check_matrix(tdvcg_spd &s, int32_t np, const int32_t *ptr,
         return tdvcg_fail(err, TDVCG_EINVAL,
                           "spd: row %d: column %d out of range or out of order",
                           i, col[k]);
-      if (col[k] == i) s.dpos[(size_t)i] = k;
+      if (col[k] == i) s.dpos_new[(size_t)i] = k;
     }
-    if (s.dpos[(size_t)i] < 0)
+    if (s.dpos_new[(size_t)i] < 0)
       return tdvcg_fail(err, TDVCG_EINVAL, "spd: row %d has no diagonal block", i);
   }
-  const size_t nnz = (size_t)ptr[np];
-  const bool changed = s.ptr.size() != (size_t)np + 1 || s.col.size() != nnz ||
-             std::memcmp(s.ptr.data(), ptr, ((size_t)np + 1) * sizeof *ptr) != 0 ||
-             std::memcmp(s.col.data(), col, nnz * sizeof *col) != 0;
-  if (changed) {
-    /* Block (i, j) at k: its transpose is block (j, i), found by a binary
-     * search of row j (columns ascend). */
-    s.tpos_new.resize(nnz);
-    for (int32_t i = 0; i < np; i++)
-      for (int32_t k = ptr[i]; k < ptr[i + 1]; k++) {
-        const int32_t j = col[k];
-        const int32_t *hit = std::lower_bound(col + ptr[j], col + ptr[j + 1], i);
-        if (hit == col + ptr[j + 1] || *hit != i)
-          return tdvcg_fail(err, TDVCG_EINVAL,
-                            "spd: pattern not symmetric at block (%d, %d)", i, j);
-        s.tpos_new[(size_t)k] = (int32_t)(hit - col);
-      }
-  }
-  /* Every block finite, and each block right of the diagonal the exact
-   * transpose of its mirror (which covers the diagonal blocks' own xy, yx
-   * only through their check below). */
-  const std::vector<int32_t> &tpos = changed ? s.tpos_new : s.tpos;
+  /* Block (i, j) at k: its transpose is block (j, i), found by a binary
+   * search of row j (columns ascend). */
+  s.tpos_new.resize((size_t)ptr[np]);
   for (int32_t i = 0; i < np; i++)
     for (int32_t k = ptr[i]; k < ptr[i + 1]; k++) {
-      const double *a = val + 4 * k, *t = val + 4 * (size_t)tpos[(size_t)k];
+      const int32_t j = col[k];
+      const int32_t *hit = std::lower_bound(col + ptr[j], col + ptr[j + 1], i);
+      if (hit == col + ptr[j + 1] || *hit != i)
+        return tdvcg_fail(err, TDVCG_EINVAL,
+                          "spd: pattern not symmetric at block (%d, %d)", i, j);
+      s.tpos_new[(size_t)k] = (int32_t)(hit - col);
+    }
+  return TDVCG_OK;
+}
+
+/* Structure, symmetry and positive diagonal blocks of K; the fine dpos and
+ * dinv.  The structure is checked only when the pattern differs from the
+ * remembered one, the last that passed every check (the flattening's
+ * pattern is the same for every solve of a time step); the values always. */
+tdvcg_status check_matrix(tdvcg_spd &s, int32_t np, const int32_t *ptr,
+                          const int32_t *col, const double *val, tdvcg_error *err) {
+  if (ptr[0] != 0)
+    return tdvcg_fail(err, TDVCG_EINVAL, "spd: row_ptr[0] = %d, not 0", ptr[0]);
+  const bool changed =
+      s.ptr.size() != (size_t)np + 1 ||
+      std::memcmp(s.ptr.data(), ptr, ((size_t)np + 1) * sizeof *ptr) != 0 ||
+      std::memcmp(s.col.data(), col, (size_t)ptr[np] * sizeof *col) != 0;
+  if (changed) {
+    const tdvcg_status st = check_pattern(s, np, ptr, col, err);
+    if (st != TDVCG_OK) return st;
+  }
+  /* Each block on or right of the diagonal finite and the exact transpose
+   * of its mirror (a diagonal block its own), which makes every block
+   * finite: the pattern is symmetric, so each block left of the diagonal
+   * is the mirror of one right of it. */
+  const int32_t *dpos = changed ? s.dpos_new.data() : s.dpos.data();
+  const int32_t *tpos = changed ? s.tpos_new.data() : s.tpos.data();
+  for (int32_t i = 0; i < np; i++)
+    for (int32_t k = dpos[i]; k < ptr[i + 1]; k++) {
+      const double *a = val + 4 * k, *t = val + 4 * (size_t)tpos[k];
       if (!(std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]) &&
             std::isfinite(a[3])) ||
-          (k >= s.dpos[(size_t)i] &&
-           (a[0] != t[0] || a[1] != t[2] || a[2] != t[1] || a[3] != t[3])))
+          a[0] != t[0] || a[1] != t[2] || a[2] != t[1] || a[3] != t[3])
         return tdvcg_fail(err, TDVCG_EINVAL,
                           "spd: block (%d, %d) not finite or not symmetric", i,
                           col[k]);
     }
-  s.dinv.assign(4 * (size_t)np, 0.0);
+  s.dinv.resize(4 * (size_t)np);
   for (int32_t i = 0; i < np; i++)
-    if (!invert(val + 4 * (size_t)s.dpos[(size_t)i], &s.dinv[4 * (size_t)i]))
+    if (!invert(val + 4 * (size_t)dpos[i], &s.dinv[4 * (size_t)i]))
       return tdvcg_fail(err, TDVCG_EDEGENERATE,
                         "spd: diagonal block %d not positive definite", i);
   if (changed) {
     s.ptr.assign(ptr, ptr + np + 1);
-    s.col.assign(col, col + nnz);
+    s.col.assign(col, col + ptr[np]);
     s.tpos.swap(s.tpos_new);
+    s.dpos.swap(s.dpos_new);
   }
   return TDVCG_OK;
 }
