@@ -192,7 +192,7 @@ tdv_status tdv_flatten_targets(const tdv_mesh *m, const tdv_fields *f,
 
 /* The corners of face f, counter-clockwise from face_he[f], and its
  * half-edges h[i] from v[i] to v[i+1]. */
-static void face_corners(const tdv_mesh *m, tdv_idx f, tdv_idx v[3], tdv_idx h[3]) {
+static inline void face_corners(const tdv_mesh *m, tdv_idx f, tdv_idx v[3], tdv_idx h[3]) {
   h[0] = m->face_he[f];
   h[1] = m->he_next[h[0]];
   h[2] = m->he_prev[h[0]];
@@ -200,14 +200,17 @@ static void face_corners(const tdv_mesh *m, tdv_idx f, tdv_idx v[3], tdv_idx h[3
 }
 
 /* Signed area of the face with corners v[3], and its gradient d[i][2] =
- * (dA/dx_i, dA/dy_i) = ((y_{i+1} - y_{i-1}) / 2, (x_{i-1} - x_{i+1}) / 2). */
-static double face_area(const tdv_idx v[3], const double *x, const double *y,
-                        double d[3][2]) {
-  for (int i = 0; i < 3; i++) {
-    const tdv_idx p = v[(i + 1) % 3], q = v[(i + 2) % 3];
-    d[i][0] = 0.5 * (y[p] - y[q]);
-    d[i][1] = 0.5 * (x[q] - x[p]);
-  }
+ * (dA/dx_i, dA/dy_i) = ((y_{i+1} - y_{i-1}) / 2, (x_{i-1} - x_{i+1}) / 2),
+ * written out corner by corner: the evaluation and the assembly call it
+ * for every face several times a step. */
+static inline double face_area(const tdv_idx v[3], const double *x, const double *y,
+                               double d[3][2]) {
+  d[0][0] = 0.5 * (y[v[1]] - y[v[2]]);
+  d[0][1] = 0.5 * (x[v[2]] - x[v[1]]);
+  d[1][0] = 0.5 * (y[v[2]] - y[v[0]]);
+  d[1][1] = 0.5 * (x[v[0]] - x[v[2]]);
+  d[2][0] = 0.5 * (y[v[0]] - y[v[1]]);
+  d[2][1] = 0.5 * (x[v[1]] - x[v[0]]);
   return 0.5 * ((x[v[1]] - x[v[0]]) * (y[v[2]] - y[v[0]]) -
                 (x[v[2]] - x[v[0]]) * (y[v[1]] - y[v[0]]));
 }
@@ -301,7 +304,7 @@ static void face_coefs(const tdv_flatten_opts *o, double A, double *wA, double *
 
 /* The block pattern of H for the current topology, in O(ne): block row v
  * holds v and its neighbours in ascending order; slot[h] and dslot[v]
- * locate the blocks that the edges and faces add to. */
+ * are the blocks that the edges and faces add to. */
 static void build_pattern(const tdv_mesh *m, tdv_flatten_ws *ws) {
   const tdv_idx nv = m->nv, nhe = 2 * m->ne;
   tdv_idx *blk = ws->blk, *fill = ws->dslot; /* dslot is rewritten below */
@@ -331,21 +334,30 @@ static void build_pattern(const tdv_mesh *m, tdv_flatten_ws *ws) {
         ws->nbr[j - 1] = tn;
         ws->tag[j - 1] = tt;
       }
-    for (tdv_idx k = 0; k < b1 - b0; k++) {
-      if (ws->tag[b0 + k] == TDV_NONE) ws->dslot[v] = k;
-      else ws->slot[ws->tag[b0 + k]] = k;
+    for (tdv_idx k = b0; k < b1; k++) {
+      if (ws->tag[k] == TDV_NONE) ws->dslot[v] = k;
+      else ws->slot[ws->tag[k]] = k;
     }
   }
 }
 
-/* Add the 2x2 block [[xx, xy], [yx, yy]] to block k of row v. */
-static void add_block(tdv_flatten_ws *ws, tdv_idx v, tdv_idx k, double xx,
-                      double xy, double yx, double yy) {
-  double *p = ws->vals + 4 * (ws->blk[v] + k);
+/* Add the 2x2 block [[xx, xy], [yx, yy]] to block k. */
+static inline void add_block(double *vals, tdv_idx k, double xx, double xy, double yx,
+                             double yy) {
+  double *p = vals + 4 * k;
   p[0] += xx;
   p[1] += xy;
   p[2] += yx;
   p[3] += yy;
+}
+
+/* Add face block (i, j) to block k: wA d_i d_j^T plus the area curvature
+ * qk = q K_ij in the off-diagonal entries (with the sign of K_ij, and
+ * q 0.0 on the diagonal, the same terms as q K_ij itself). */
+static inline void add_face_block(double *vals, tdv_idx k, double wA, const double di[2],
+                                  const double dj[2], double qk) {
+  add_block(vals, k, wA * (di[0] * dj[0]), wA * (di[0] * dj[1]) + qk,
+            wA * (di[1] * dj[0]) - qk, wA * (di[1] * dj[1]));
 }
 
 /* H + lambda I at positions (x, y) into the blocks of build_pattern;
@@ -356,10 +368,11 @@ static void add_block(tdv_flatten_ws *ws, tdv_idx v, tdv_idx k, double xx,
 static void assemble(const tdv_mesh *m, const double *x, const double *y,
                      const double *lbar, const tdv_flatten_opts *o, int full,
                      double lambda, tdv_flatten_ws *ws) {
+  double *vals = ws->vals;
   for (tdv_idx v = 0; v < m->nv; v++) { /* row by row: lambda on the diagonal */
-    double *p = ws->vals + 4 * ws->blk[v];
-    memset(p, 0, 4 * (size_t)(ws->blk[v + 1] - ws->blk[v]) * sizeof *p);
-    p[4 * ws->dslot[v]] = p[4 * ws->dslot[v] + 3] = lambda;
+    memset(vals + 4 * ws->blk[v], 0,
+           4 * (size_t)(ws->blk[v + 1] - ws->blk[v]) * sizeof *vals);
+    vals[4 * ws->dslot[v]] = vals[4 * ws->dslot[v] + 3] = lambda;
   }
   for (tdv_idx e = 0; e < m->ne; e++) {
     if (!tdv_mesh_edge_live(m, e)) continue;
@@ -370,10 +383,10 @@ static void assemble(const tdv_mesh *m, const double *x, const double *y,
     /* u u^T + c n n^T, n = (-uy, ux) */
     const double kxx = ux * ux + c * (uy * uy), kyy = uy * uy + c * (ux * ux);
     const double kxy = (1.0 - c) * (ux * uy);
-    add_block(ws, a, ws->dslot[a], kxx, kxy, kxy, kyy);
-    add_block(ws, b, ws->dslot[b], kxx, kxy, kxy, kyy);
-    add_block(ws, a, ws->slot[2 * e], -kxx, -kxy, -kxy, -kyy);
-    add_block(ws, b, ws->slot[2 * e + 1], -kxx, -kxy, -kxy, -kyy);
+    add_block(vals, ws->dslot[a], kxx, kxy, kxy, kyy);
+    add_block(vals, ws->dslot[b], kxx, kxy, kxy, kyy);
+    add_block(vals, ws->slot[2 * e], -kxx, -kxy, -kxy, -kyy);
+    add_block(vals, ws->slot[2 * e + 1], -kxx, -kxy, -kxy, -kyy);
   }
   for (tdv_idx f = 0; f < m->nf; f++) {
     tdv_idx v[3], h[3];
@@ -382,22 +395,22 @@ static void assemble(const tdv_mesh *m, const double *x, const double *y,
     face_corners(m, f, v, h);
     face_coefs(o, face_area(v, x, y, d), &wA, &s);
     q = full ? 0.5 * s : 0.0; /* s d^2A/dx_i dy_j = (s/2) K_ij */
-    for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) {
-        const double kij = j == (i + 1) % 3 ? 1.0 : j == (i + 2) % 3 ? -1.0 : 0.0;
-        const tdv_idx k = i == j ? ws->dslot[v[i]]
-                          : j == (i + 1) % 3 ? ws->slot[h[i]] : ws->slot[h[j] ^ 1];
-        add_block(ws, v[i], k, wA * (d[i][0] * d[j][0]),
-                  wA * (d[i][0] * d[j][1]) + q * kij,
-                  wA * (d[i][1] * d[j][0]) - q * kij, wA * (d[i][1] * d[j][1]));
-      }
+    /* Block (i, j) of the face: the diagonal, j = i + 1 (K_ij = 1, the
+     * half-edge h[i] from v[i] to v[j]) and j = i - 1 (K_ij = -1, the twin
+     * of h[j] from v[j] to v[i]). */
+    for (int i = 0; i < 3; i++) {
+      const int j = (i + 1) % 3, k = (i + 2) % 3;
+      add_face_block(vals, ws->dslot[v[i]], wA, d[i], d[i], q * 0.0);
+      add_face_block(vals, ws->slot[h[i]], wA, d[i], d[j], q);
+      add_face_block(vals, ws->slot[h[k] ^ 1], wA, d[i], d[k], -q);
+    }
   }
 }
 
 /* Add d to the diagonal of the assembled H (more damping on one model). */
 static void shift_diagonal(tdv_flatten_ws *ws, double d) {
   for (tdv_idx v = 0; v < ws->nv; v++) {
-    double *p = ws->vals + 4 * (ws->blk[v] + ws->dslot[v]);
+    double *p = ws->vals + 4 * ws->dslot[v];
     p[0] += d;
     p[3] += d;
   }

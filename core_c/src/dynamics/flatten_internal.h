@@ -28,8 +28,8 @@ struct tdv_flatten_ws {
   tdv_idx *blk;       /* [nv + 1] */
   tdv_idx *nbr, *tag; /* [nv + 2ne] column vertex of each block, and the
                          half-edge that made it (TDV_NONE: the diagonal) */
-  tdv_idx *slot;      /* [2ne] block of half-edge h in the row of its origin,
-                         counted from blk[origin] */
+  tdv_idx *slot;      /* [2ne] the block (an index into nbr) of half-edge h
+                         in the row of its origin */
   tdv_idx *dslot;     /* [nv] the diagonal block of each row, likewise */
   double *vals;       /* [4 (nv + 2ne)] blocks (xx, xy, yx, yy), the
                          damping included */
