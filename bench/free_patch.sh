@@ -1,5 +1,5 @@
 #!/bin/sh
-# free_patch.sh OUT [TDV] [sizes|switches] -- the free-patch study of
+# free_patch.sh OUT [TDV] [CAMPAIGN] -- the free-patch study of
 # docs/free_patch.md.  Runs tdv on sheared lattices (s = 0.3, 5 tau, a row
 # every 10 steps), one process at a time, into OUT/<campaign>/<run>/, and
 # prints two markdown tables made from the runs' own series.csv (every
@@ -22,8 +22,18 @@
 #             1-4, 15 tau), both ring modes (about 6 minutes); a third
 #             table gives the exchanges (boundary_exits, boundary_entries,
 #             boundary_refused at the end).
+#   fixes     [flatten] area_pull = absolute (the reference's), mean,
+#             ring_free, ring_mean: 30x20 (seeds 1-6) and 60x40 (1-3), both
+#             ring modes (about 15 minutes).
+#   outline   30x20 and 60x40, seed 1: the reference and area_pull =
+#             ring_free, static ring, each run stopped every 100 steps and
+#             resumed (byte-identical to a run never stopped, README), its
+#             final.mesh kept as snap_<step>.mesh, with events.csv; prints
+#             bench/free_patch_outline.py's tables of each run (the outline
+#             and the ring over time, where the late T1s happen) instead of
+#             the tables below (about 2 minutes).
 set -eu
-out=${1:?usage: free_patch.sh OUT [TDV] [sizes|switches]}
+out=${1:?usage: free_patch.sh OUT [TDV] [sizes|switches|long|exchange|fixes|outline]}
 tdv=${2:-build/release/tdv}
 campaign=${3:-sizes}
 common="--set output.pictures=0 --set initial.shear=0.3 --set run.duration=5 --set run.output_every=10"
@@ -64,7 +74,37 @@ run() {
     }' "$dir/series.csv" >>"$rows"
 }
 
+# snapshots GROUP NX NY [--set ...]: one run of seed 1 stopped every 100
+# steps, its outline tables printed.
+snapshots() {
+  group=$1 nx=$2 ny=$3
+  shift 3
+  dir=$out/$campaign/$(echo "$group" | tr ' =' '_-')
+  rm -rf "$dir"
+  # shellcheck disable=SC2086 # $common is a list of arguments
+  "$tdv" run cases/default.ini --out "$dir" $common --set output.events=1 --set initial.nx="$nx" \
+    --set initial.ny="$ny" --set run.seed=1 "$@" --stop-after 1 2>/dev/null || [ $? -eq 3 ]
+  cp "$dir/final.mesh" "$dir/snap_1.mesh"
+  for step in 100 200 300 400 500 600 700 800 900; do
+    "$tdv" run --resume "$dir" --stop-after $step 2>/dev/null || [ $? -eq 3 ]
+    cp "$dir/final.mesh" "$dir/snap_$step.mesh"
+  done
+  "$tdv" run --resume "$dir" 2>/dev/null
+  cp "$dir/final.mesh" "$dir/snap_1000.mesh"
+  echo "#### $group"
+  echo
+  python3 "$(dirname "$0")/free_patch_outline.py" "$dir"
+  echo
+}
+
 case $campaign in
+  outline)
+    snapshots "30x20 reference" 30 20
+    snapshots "30x20 area_pull=ring_free" 30 20 --set flatten.area_pull=ring_free
+    snapshots "60x40 reference" 60 40
+    snapshots "60x40 area_pull=ring_free" 60 40 --set flatten.area_pull=ring_free
+    exit 0
+    ;;
   sizes)
     for ring in static dynamic; do
       for seed in 1 2 3 4 5 6; do run "30x20 $ring" "$seed" 30 20 --set passive.ring=$ring; done
@@ -104,6 +144,18 @@ case $campaign in
           run "30x20 $ring exchange, 15 tau" "$seed" 30 20 --set run.duration=15 --set passive.ring=$ring $x
         done
       }
+    done
+    ;;
+  fixes)
+    for ring in static dynamic; do
+      for pull in absolute mean ring_free ring_mean; do
+        for seed in 1 2 3 4 5 6; do
+          run "30x20 $ring area_pull=$pull" "$seed" 30 20 --set passive.ring=$ring --set flatten.area_pull=$pull
+        done
+        for seed in 1 2 3; do
+          run "60x40 $ring area_pull=$pull" "$seed" 60 40 --set passive.ring=$ring --set flatten.area_pull=$pull
+        done
+      done
     done
     ;;
   *)

@@ -153,6 +153,7 @@ TEST_CASE("passive ring_rate is the passive rate unless given, the new flatten k
   CHECK(sc.ring_rate == 4.0);  // the reference's one k (reference §2.6)
   CHECK(sc.mu_collapse == 1.0);  // its 100 mu_A
   CHECK(sc.boundary_target == TDV_BOUNDARY_TARGET_MEAN);
+  CHECK(sc.area_pull == TDV_AREA_PULL_ABSOLUTE);
   tdv_scene given = tdv_scene_default();
   given.seed = 1;
   REQUIRE(tdv_scene_set(&given, "passive.ring_rate=24", &err) == TDV_OK);
@@ -162,9 +163,33 @@ TEST_CASE("passive ring_rate is the passive rate unless given, the new flatten k
   CHECK(given.passive_rate == 6.0);
   CHECK(given.boundary_target == TDV_BOUNDARY_TARGET_FACE);
   CHECK(tdv_scene_set(&given, "flatten.boundary_target=outer", &err) == TDV_EPARSE);
+  REQUIRE(tdv_scene_set(&given, "flatten.area_pull=ring_mean", &err) == TDV_OK);
+  CHECK(given.area_pull == TDV_AREA_PULL_RING_MEAN);
+  CHECK(tdv_scene_set(&given, "flatten.area_pull=relative", &err) == TDV_EPARSE);
   // relax = inf, the paper's exact reset, is accepted (its range ends at inf)
   REQUIRE(tdv_scene_set(&given, "flatten.relax=inf", &err) == TDV_OK);
   CHECK(std::isinf(given.relax));
+}
+
+TEST_CASE("flatten.area_pull: a bad value exits 2 naming file, line and key; each mode runs",
+          "[regress][run]") {
+  const std::string bad = write_scene("area_pull_bad", "duration = 0.01", "kind = lattice",
+                                      "[flatten]\narea_pull = relative\n");
+  run_result r = run_tdv("run " + bad + " --out " + scratch("area_pull_bad_out"), "area_pull_bad");
+  CHECK(r.status == 2);
+  CHECK(r.err.find("area_pull_bad.ini:10: [flatten] area_pull: 'relative' is not one of: "
+                   "absolute, mean, ring_free, ring_mean") != std::string::npos);
+  INFO(r.err);
+  for (const char *mode : {"mean", "ring_free", "ring_mean"}) {
+    INFO(mode);
+    const std::string scene =
+        write_scene(std::string("area_pull_") + mode, "duration = 0.05\noutput_every = 5",
+                    "kind = lattice\nnx = 10\nny = 8\nshear = 0.2",
+                    std::string("[flatten]\narea_pull = ") + mode + "\n");
+    const std::string out = scratch(std::string("area_pull_out_") + mode);
+    REQUIRE(run_tdv("run " + scene + " --out " + out, mode).status == 0);
+    CHECK(slurp(out + "/scene.ini").find(std::string("area_pull = ") + mode) != std::string::npos);
+  }
 }
 
 TEST_CASE("flatten.predict: fewer Newton solves, the same run to within the tolerance",

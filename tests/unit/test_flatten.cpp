@@ -353,6 +353,173 @@ TEST_CASE("energy gradient matches central finite differences", "[unit][flatten]
     }
 }
 
+// The signed area of face f, from its corners (counter-clockwise from
+// face_he), computed here independently of the library.
+double face_area_of(const tdv_mesh *m, tdv_idx f) {
+  const tdv_idx h = m->face_he[f], g = m->he_next[h];
+  const tdv_idx a = m->he_orig[h], b = m->he_orig[g], c = m->he_orig[m->he_next[g]];
+  return 0.5 * ((m->x[b] - m->x[a]) * (m->y[c] - m->y[a]) -
+                (m->x[c] - m->x[a]) * (m->y[b] - m->y[a]));
+}
+
+TEST_CASE("area targets of each area_pull mode", "[unit][flatten]") {
+  tdvt::mesh_ptr m = noisy_lattice(7, 6, 1.0, 0.15);
+  REQUIRE(m);
+  std::vector<unsigned char> ring(m->nf);
+  tdv_tension_ring(m.get(), ring.data());
+  std::vector<double> t(m->nf);
+  double all = 0, in_ring = 0;
+  int n_ring = 0;
+  for (tdv_idx f = 0; f < m->nf; f++) {
+    all += face_area_of(m.get(), f);
+    if (ring[f]) in_ring += face_area_of(m.get(), f), n_ring++;
+  }
+  REQUIRE(n_ring > 0);
+  REQUIRE(n_ring < m->nf);
+  const double A = 0.4;  // any positive reference area
+  tdv_err err{};
+  REQUIRE(tdv_flatten_area_targets(m.get(), ring.data(), TDV_AREA_PULL_ABSOLUTE, A, t.data(),
+                                   &err) == TDV_OK);
+  for (tdv_idx f = 0; f < m->nf; f++) CHECK(t[f] == A);
+  REQUIRE(tdv_flatten_area_targets(m.get(), ring.data(), TDV_AREA_PULL_MEAN, A, t.data(), &err) ==
+          TDV_OK);
+  for (tdv_idx f = 0; f < m->nf; f++) CHECK(t[f] == Approx(all / m->nf).epsilon(1e-14));
+  REQUIRE(tdv_flatten_area_targets(m.get(), ring.data(), TDV_AREA_PULL_RING_FREE, A, t.data(),
+                                   &err) == TDV_OK);
+  for (tdv_idx f = 0; f < m->nf; f++)
+    CHECK(t[f] == Approx(ring[f] ? face_area_of(m.get(), f) : A).epsilon(1e-14));
+  // ring_mean: each ring face keeps its own area shifted by one common
+  // amount, A less the ring's mean area, so the ring's targets sum to
+  // n_ring A whatever its areas are.
+  REQUIRE(tdv_flatten_area_targets(m.get(), ring.data(), TDV_AREA_PULL_RING_MEAN, A, t.data(),
+                                   &err) == TDV_OK);
+  double sum = 0;
+  for (tdv_idx f = 0; f < m->nf; f++) {
+    if (!ring[f]) {
+      CHECK(t[f] == A);
+      continue;
+    }
+    sum += t[f];
+    CHECK(t[f] - face_area_of(m.get(), f) == Approx(A - in_ring / n_ring).epsilon(1e-12));
+  }
+  CHECK(sum == Approx(n_ring * A).epsilon(1e-13));
+
+  std::vector<unsigned char> none(m->nf, 0);
+  CHECK(tdv_flatten_area_targets(m.get(), none.data(), TDV_AREA_PULL_RING_MEAN, A, t.data(),
+                                 &err) == TDV_EINVAL);
+  CHECK(std::string(err.msg).find("without ring faces") != std::string::npos);
+  CHECK(tdv_flatten_area_targets(m.get(), ring.data(), (tdv_area_pull)4, A, t.data(), &err) ==
+        TDV_EINVAL);
+  CHECK(tdv_flatten_area_targets(m.get(), ring.data(), TDV_AREA_PULL_MEAN, 0.0, t.data(), &err) ==
+        TDV_EINVAL);
+  CHECK(tdv_flatten_area_targets(m.get(), ring.data(), TDV_AREA_PULL_MEAN,
+                                 std::numeric_limits<double>::quiet_NaN(), t.data(), &err) ==
+        TDV_EINVAL);
+  CHECK(tdv_flatten_area_targets(m.get(), nullptr, TDV_AREA_PULL_MEAN, A, t.data(), &err) ==
+        TDV_EINVAL);
+}
+
+TEST_CASE("per-face area targets: the energy's closed form, its gradient, A0 everywhere as NULL",
+          "[unit][flatten]") {
+  tdvt::mesh_ptr m = noisy_lattice(5, 5, 1.0, 0.2);
+  REQUIRE(m);
+  ws_ptr ws = make_ws(m.get());
+  tdv_flatten_opts o = tdv_flatten_opts_default();
+  std::vector<double> target(m->nf);
+  for (tdv_idx f = 0; f < m->nf; f++) target[f] = A0 * (1.0 + 0.3 * wobble(f + 700));
+  SECTION("targets equal to the lengths: E = mu_A/2 sum (A_f - target_f)^2 exactly") {
+    // The edge residuals vanish and the lattice's areas (~A0, noise 0.2)
+    // stay above the anti-collapse threshold A0/4, so only the pull is left.
+    std::vector<double> lbar = lengths(m.get());
+    double closed = 0, E;
+    for (tdv_idx f = 0; f < m->nf; f++) {
+      REQUIRE(face_area_of(m.get(), f) > A0 / 4);
+      closed += std::pow(face_area_of(m.get(), f) - target[f], 2);
+    }
+    closed *= 0.5 * o.mu_A;
+    o.area_target = target.data();
+    REQUIRE(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &E, nullptr, nullptr) ==
+            TDV_OK);
+    CHECK(E == Approx(closed).epsilon(1e-12));
+  }
+  SECTION("the gradient matches central finite differences") {
+    std::vector<double> lbar(m->ne);
+    for (tdv_idx e = 0; e < m->ne; e++) lbar[e] = 1.0 + 0.1 * wobble(e + 300);
+    o.mu_A = 0.5;  // a pull strong enough to matter against the edges
+    o.area_target = target.data();
+    std::vector<double> g(2 * m->nv);
+    double E;
+    REQUIRE(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &E, g.data(), nullptr) ==
+            TDV_OK);
+    const double h = 1e-6;
+    for (tdv_idx v = 0; v < m->nv; v++)
+      for (int c = 0; c < 2; c++) {
+        double *p = c == 0 ? &m->x[v] : &m->y[v];
+        const double p0 = *p;
+        double Ep, Em;
+        *p = p0 + h;
+        REQUIRE(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &Ep, nullptr, nullptr) ==
+                TDV_OK);
+        *p = p0 - h;
+        REQUIRE(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &Em, nullptr, nullptr) ==
+                TDV_OK);
+        *p = p0;
+        CHECK(g[2 * v + c] == Approx((Ep - Em) / (2 * h)).margin(1e-7));
+      }
+  }
+  SECTION("A0 in every face is bit for bit the default NULL") {
+    std::vector<double> lbar(m->ne, 1.1), g0(2 * m->nv), g1(2 * m->nv), a0(m->nf, A0);
+    double E0, E1;
+    REQUIRE(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &E0, g0.data(), nullptr) ==
+            TDV_OK);
+    o.area_target = a0.data();
+    REQUIRE(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &E1, g1.data(), nullptr) ==
+            TDV_OK);
+    CHECK(E0 == E1);
+    CHECK(g0 == g1);
+  }
+}
+
+TEST_CASE("single equilateral triangle against a per-face area target: closed form",
+          "[unit][flatten]") {
+  // As the A0 case above with the face's target t in place of A0: for the
+  // equilateral triangle of side s, A = A0 s^2 and
+  //   E(s) = 3/2 (s - L)^2 + mu/2 (A0 s^2 - t)^2,
+  //   dE/ds = 3 (s - L) + 2 mu A0 s (A0 s^2 - t) = 0.
+  // A target above the area at L makes the pull grow the triangle.  Both
+  // solvers, so the Hessian and the Jacobian carry the target too.
+  const double L = 1.0, mu = 0.5, t = 2.0 * A0;
+  double s = L;
+  for (int k = 0; k < 50; k++) {
+    double F = 3 * (s - L) + 2 * mu * A0 * s * (A0 * s * s - t);
+    double dF = 3 + 2 * mu * A0 * (3 * A0 * s * s - t);
+    s -= F / dF;
+  }
+  for (tdv_flatten_solver sv : solvers) {
+    INFO("solver " << solver_name(sv));
+    tdvt::tri_list tl;
+    tl.xy = {0, 0, 1.1, 0.05, 0.45, 0.9};
+    tl.tri = {0, 1, 2};
+    tdvt::mesh_ptr m = tdvt::build(tl);
+    REQUIRE(m);
+    ws_ptr ws = make_ws(m.get());
+    tdv_geom geo = tdvt::exact_geom();
+    tdv_flatten_opts o = tdv_flatten_opts_default();
+    o.gtol = 1e-13;
+    o.solver = sv;
+    o.mu_A = mu;
+    const double target[1] = {t};
+    o.area_target = target;
+    std::vector<double> lbar(3, L);
+    tdv_flatten_report rep{};
+    REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &geo, &o, ws.get(), &rep, nullptr) == TDV_OK);
+    CHECK(s > L);
+    for (tdv_idx e = 0; e < 3; e++)
+      CHECK(tdv_mesh_edge_length(m.get(), e) == Approx(s).epsilon(1e-12));
+    CHECK(face_area_of(m.get(), 0) == Approx(A0 * s * s).epsilon(1e-12));
+  }
+}
+
 TEST_CASE("after a feedback step the solve converges to gtol and reports truly",
           "[unit][flatten]") {
   std::vector<double> result[2];

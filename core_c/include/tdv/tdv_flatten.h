@@ -6,14 +6,15 @@
  *
  * Objective over all positions t_i (reference §3.1):
  *   E = 1/2 sum_e (|t_a - t_b| - lbar_e)^2
- *     + (mu_C/2) sum_f relu(c A0 - A_f)^2 + (mu_A/2) sum_f (A_f - A0)^2,
- * lbar_e the target of edge e (tdv_flatten_targets), A_f the signed
+ *     + (mu_C/2) sum_f relu(c A0 - A_f)^2 + (mu_A/2) sum_f (A_f - A0_f)^2,
+ * lbar_e the target of edge e (tdv_flatten_targets), A0_f = A0 or, with
+ * opts.area_target, that face's target (tdv_flatten_area_targets), A_f the signed
  * (counter-clockwise positive) area of face f, mu_C = mu_collapse (1, the
  * reference's 100 mu_A) and c = relu_frac (1/4).  The area pull fixes the
  * global scale and the relu keeps triangles from collapsing or inverting;
  * E is invariant under rigid motions, which nothing pins (the gauge stage,
  * tdv_gauge.h, removes drift).  With the residual vector r = (edge
- * residuals, sqrt(mu_A)(A_f - A0), sqrt(mu_C) relu(c A0 - A_f)),
+ * residuals, sqrt(mu_A)(A_f - A0_f), sqrt(mu_C) relu(c A0 - A_f)),
  * E = |r|^2 / 2, minimised by damped (Levenberg-Marquardt) iterations
  * whose linear steps the bridge solves: Newton steps on the exact Hessian
  * H by multigrid-preconditioned CG, through a solver handle that the
@@ -62,6 +63,10 @@ typedef struct tdv_flatten_opts {
                          solve and that of the first, in (0, 1); later ones
                          follow the convergence (flatten.c); default 1e-2 */
   int cg_max_iter;    /* multigrid: CG iterations per solve, >= 1; 200 */
+  const double *area_target; /* [nf] or NULL: the area each face's pull aims
+                         at (tdv_flatten_area_targets); NULL, the default:
+                         A0 for every face.  The anti-collapse threshold
+                         stays relu_frac A0 */
   int predict;        /* 1: start from the positions moved by the
                          displacement of ws's last successful solve when
                          that lowers E (a predictor from the previous
@@ -146,6 +151,29 @@ typedef enum tdv_boundary_target {
 tdv_status tdv_flatten_targets(const tdv_mesh *m, const tdv_fields *f,
                                tdv_boundary_target boundary, double *lbar /* [ne] */,
                                tdv_err *err);
+
+/** What each face's area pull aims at. */
+typedef enum tdv_area_pull {
+  /* A0 for every face (the reference's) */
+  TDV_AREA_PULL_ABSOLUTE = 0,
+  /* for every face the mean area of the faces at the step's start */
+  TDV_AREA_PULL_MEAN = 1,
+  /* A0 for the active faces; for a ring face its own area at the step's
+   * start: no pull that outlasts the step */
+  TDV_AREA_PULL_RING_FREE = 2,
+  /* A0 for the active faces; for a ring face its own area at the step's
+   * start plus A0 less the ring's mean area then: the ring's faces share
+   * one pull on their mean area, and none acts on how it is shared */
+  TDV_AREA_PULL_RING_MEAN = 3
+} tdv_area_pull;
+
+/** The area targets target[nf] of `mode` (see tdv_area_pull) from the
+ *  positions of m, ring[nf] the homeostatic ring (1) and A0 > 0; free face
+ *  slots get A0 (never read).  TDV_EINVAL for a NULL argument, an unknown
+ *  mode, A0 not finite and > 0, or a ring mode without ring faces.  O(nf). */
+tdv_status tdv_flatten_area_targets(const tdv_mesh *m, const unsigned char *ring,
+                                    tdv_area_pull mode, double A0,
+                                    double *target /* [nf] */, tdv_err *err);
 
 /** Energy E of the positions of m against the targets lbar[ne] (> 0), and,
  *  when grad is non-NULL, its gradient grad[2 nv] = J^T r, ordered

@@ -97,6 +97,7 @@ typedef struct tdv_scene {
   double mu_area;      /* modulus of the area pull toward A0 = sqrt(3)/4 */
   double mu_collapse;  /* modulus of the anti-collapse term below A0 / 4 */
   int boundary_target; /* tdv_boundary_target (tdv_flatten.h) */
+  int area_pull;       /* tdv_area_pull (tdv_flatten.h) */
   double gtol;         /* stop when max |gradient| <= gtol */
   int max_iter;        /* Gauss-Newton iterations before TDV_ENOCONV */
   int predict;         /* 1: start from the last flattening's displacement

@@ -78,6 +78,7 @@ tdv_flatten_opts tdv_flatten_opts_default(void) {
   o.solver = TDV_FLATTEN_MULTIGRID;
   o.forcing = FLATTEN_FORCING;
   o.cg_max_iter = FLATTEN_CG_MAX_ITER;
+  o.area_target = NULL;
   o.predict = 1;
   return o;
 }
@@ -215,8 +216,48 @@ static inline double face_area(const tdv_idx v[3], const double *x, const double
                 (x[v[2]] - x[v[0]]) * (y[v[1]] - y[v[0]]));
 }
 
+tdv_status tdv_flatten_area_targets(const tdv_mesh *m, const unsigned char *ring,
+                                    tdv_area_pull mode, double A0, double *target,
+                                    tdv_err *err) {
+  double sum = 0.0, shift = 0.0;
+  tdv_idx n = 0;
+  const int ring_mode = mode == TDV_AREA_PULL_RING_FREE || mode == TDV_AREA_PULL_RING_MEAN;
+  if (!m || !ring || !target) return TDV_FAIL(err, TDV_EINVAL, "flatten: NULL argument");
+  if (mode < TDV_AREA_PULL_ABSOLUTE || mode > TDV_AREA_PULL_RING_MEAN)
+    return TDV_FAIL(err, TDV_EINVAL, "flatten: unknown area pull %d", (int)mode);
+  if (!(isfinite(A0) && A0 > 0))
+    return TDV_FAIL(err, TDV_EINVAL, "flatten: A0 = %g not finite and > 0", A0);
+  /* The faces the mode aims at their areas (all, or the ring's) get
+   * their own area first, summed; the others keep A0. */
+  for (tdv_idx f = 0; f < m->nf; f++) {
+    tdv_idx v[3], h[3];
+    double d[3][2];
+    target[f] = A0;
+    if (!tdv_mesh_face_live(m, f) || mode == TDV_AREA_PULL_ABSOLUTE || (ring_mode && !ring[f]))
+      continue;
+    face_corners(m, f, v, h);
+    target[f] = face_area(v, m->x, m->y, d);
+    sum += target[f];
+    n++;
+  }
+  if (mode == TDV_AREA_PULL_ABSOLUTE) return TDV_OK;
+  if (n == 0) return TDV_FAIL(err, TDV_EINVAL, "flatten: area pull %d without %s faces",
+                              (int)mode, ring_mode ? "ring" : "live");
+  shift = mode == TDV_AREA_PULL_RING_MEAN ? A0 - sum / (double)n : 0.0;
+  for (tdv_idx f = 0; f < m->nf; f++) {
+    if (!tdv_mesh_face_live(m, f) || (ring_mode && !ring[f])) continue;
+    target[f] = mode == TDV_AREA_PULL_MEAN ? sum / (double)n : target[f] + shift;
+  }
+  return TDV_OK;
+}
+
+/* The area face f's pull aims at (tdv_flatten_opts.area_target). */
+static double area_target(const tdv_flatten_opts *o, tdv_idx f) {
+  return o->area_target ? o->area_target[f] : o->A0;
+}
+
 /* Edge residuals r_e = |t_a - t_b| - lbar_e with gradient r_e (u, -u), u
- * the unit vector b -> a; the area pull sqrt(mu_A)(A - A0) and the
+ * the unit vector b -> a; the area pull sqrt(mu_A)(A - A0_f) and the
  * anti-collapse sqrt(mu_C) relu(c A0 - A), with gradient r dA/dt times
  * sqrt(mu_A) and -sqrt(mu_C). */
 tdv_idx tdvi_flatten_evaluate(const tdv_mesh *m, const double *x, const double *y,
@@ -252,7 +293,7 @@ tdv_idx tdvi_flatten_evaluate(const tdv_mesh *m, const double *x, const double *
     if (!tdv_mesh_face_live(m, f)) continue;
     face_corners(m, f, v, h);
     A = face_area(v, x, y, d);
-    r[ra] = sa * (A - o->A0);
+    r[ra] = sa * (A - area_target(o, f));
     r[rr] = A < floor_A ? sr * (floor_A - A) : 0.0;
     ga = sa * r[ra] - sr * r[rr]; /* dE/dA */
     for (int i = 0; i < 3; i++) {
@@ -276,7 +317,7 @@ static double max_abs(const double *v, int32_t n) {
  * H = J^T J + sum_k r_k d^2 r_k, the exact Hessian of E:
  *   edge e:  r_e d^2 l_e = (r_e / l_e) n n^T on (t_a, -t_b), n the unit
  *            normal of the edge (negative for a compressed edge);
- *   face f:  s H_A with s = mu_A (A - A0) + mu_C (A - c A0) [relu active]
+ *   face f:  s H_A with s = mu_A (A - A0_f) + mu_C (A - c A0) [relu active]
  *            (dE/dA), H_A the constant Hessian of the area: d^2 A / dx_i
  *            dy_j = K_ij / 2, K_ij = +1 for j = i+1, -1 for j = i-1 (mod 3).
  * Near the minimiser H is positive definite but for the rigid motions, so
@@ -295,11 +336,12 @@ static double max_abs(const double *v, int32_t n) {
 
 /* The coefficient s of H_A for a face of area A (see above) and the weight
  * wA of dA dA^T. */
-static void face_coefs(const tdv_flatten_opts *o, double A, double *wA, double *s) {
+static void face_coefs(const tdv_flatten_opts *o, tdv_idx f, double A, double *wA,
+                       double *s) {
   const double floor_A = o->relu_frac * o->A0;
   const int relu = A < floor_A;
   *wA = o->mu_A + (relu ? o->mu_collapse : 0.0);
-  *s = o->mu_A * (A - o->A0) + (relu ? o->mu_collapse * (A - floor_A) : 0.0);
+  *s = o->mu_A * (A - area_target(o, f)) + (relu ? o->mu_collapse * (A - floor_A) : 0.0);
 }
 
 /* The block pattern of H for the current topology, in O(ne): block row v
@@ -393,7 +435,7 @@ static void assemble(const tdv_mesh *m, const double *x, const double *y,
     double d[3][2], wA, s, q;
     if (!tdv_mesh_face_live(m, f)) continue;
     face_corners(m, f, v, h);
-    face_coefs(o, face_area(v, x, y, d), &wA, &s);
+    face_coefs(o, f, face_area(v, x, y, d), &wA, &s);
     q = full ? 0.5 * s : 0.0; /* s d^2A/dx_i dy_j = (s/2) K_ij */
     /* Block (i, j) of the face: the diagonal, j = i + 1 (K_ij = 1, the
      * half-edge h[i] from v[i] to v[j]) and j = i - 1 (K_ij = -1, the twin

@@ -47,6 +47,7 @@ struct tdv_sim {
   tdv_flatten_ws *flatten_ws;
   tdv_flatten_report flatten_report;
   double *lbar;                /* [ne] flattening targets */
+  double *area_target;         /* [nf] area pull targets ([flatten] area_pull) */
   tdv_t1_opts t1;
   tdv_t1_ws *t1_ws;
   int64_t *last_flip;          /* [ne] step of each edge's last flip */
@@ -292,13 +293,14 @@ static tdv_status alloc_workspaces(tdv_sim *s, tdv_err *err) {
   s->t1_ws = tdv_t1_ws_alloc(m->ne, err);
   s->cycles = tdv_cycles_alloc(m->nf, err);
   s->lbar = tdvi_calloc((size_t)m->ne, sizeof *s->lbar, "flattening targets", err);
+  s->area_target = tdvi_calloc((size_t)m->nf, sizeof *s->area_target, "area targets", err);
   s->last_flip = tdvi_calloc((size_t)m->ne, sizeof *s->last_flip, "T1 refractory clock", err);
   s->cc = tdvi_calloc(2 * (size_t)m->nf, sizeof *s->cc, "cell vertices", err);
   /* One stage flips each edge a few times at most before the cap; the list
      keeps the first flipped_cap flips. */
   s->flipped_cap = m->ne;
   s->flipped = tdvi_calloc((size_t)s->flipped_cap, sizeof *s->flipped, "flip list", err);
-  if (!s->backup_fields || !s->flatten_ws || !s->measure || !s->t1_ws || !s->cycles || !s->lbar ||
+  if (!s->backup_fields || !s->flatten_ws || !s->measure || !s->t1_ws || !s->cycles || !s->lbar || !s->area_target ||
       !s->last_flip || !s->cc || !s->flipped)
     return TDV_ENOMEM;
   if (s->elastic) {
@@ -398,6 +400,7 @@ void tdv_sim_free(tdv_sim *s) {
   tdv_fields_free(s->backup_fields);
   free(s->ring);
   tdv_flatten_ws_free(s->flatten_ws);
+  free(s->area_target);
   tdv_measure_ws_free(s->measure);
   tdv_t1_ws_free(s->t1_ws);
   tdv_cycles_free(s->cycles);
@@ -508,6 +511,11 @@ tdv_status tdv_sim_step(tdv_sim *s, tdv_err *err) {
   enter_stage(s, TDV_STAGE_FLATTEN);
   st = tdv_flatten_targets(s->mesh, s->fields, (tdv_boundary_target)s->scene.boundary_target,
                            s->lbar, err);
+  /* the reference's absolute pull needs no array (bit for bit as before) */
+  s->flatten.area_target = s->scene.area_pull == TDV_AREA_PULL_ABSOLUTE ? NULL : s->area_target;
+  if (st == TDV_OK && s->flatten.area_target)
+    st = tdv_flatten_area_targets(s->mesh, s->ring, (tdv_area_pull)s->scene.area_pull,
+                                  s->flatten.A0, s->area_target, err);
   if (st == TDV_OK)
     st = tdv_flatten_solve(s->mesh, s->lbar, s->geo, &s->flatten, s->flatten_ws,
                            &s->flatten_report, err);

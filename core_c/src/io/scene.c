@@ -24,6 +24,7 @@ static const char *const laws[] = {"power_cutoff", "power", NULL};
 static const char *const ring_modes[] = {"static", "dynamic", NULL};
 static const char *const boundary_modes[] = {"fixed", "exchange", NULL};
 static const char *const boundary_targets[] = {"mean", "face", NULL};
+static const char *const area_pulls[] = {"absolute", "mean", "ring_free", "ring_mean", NULL};
 static const char *const predicate_modes[] = {"exact", "naive", NULL};
 static const char *const construction_modes[] = {"double", "exact", NULL};
 static const char *const cells_models[] = {"voronoi", "elastic", NULL};
@@ -90,6 +91,8 @@ static const tdv_ini_key keys[] = {
      "modulus of the penalty on triangle areas below sqrt(3)/16 (anti-collapse)"},
     {"flatten", "boundary_target", TDV_INI_CHOICE, OFF(boundary_target), 0, 0, boundary_targets, 0,
      "target of a boundary edge: mean of its half-edges (reference) | face (its triangle's)"},
+    {"flatten", "area_pull", TDV_INI_CHOICE, OFF(area_pull), 0, 0, area_pulls, 0,
+     "target of the area pull: absolute sqrt(3)/4 (reference) | mean face area | ring_free | ring_mean"},
     {"flatten", "gtol", TDV_INI_DOUBLE, OFF(gtol), 1e-15, 1, NULL, 0,
      "convergence: max |gradient| of the flattening energy"},
     {"flatten", "max_iter", TDV_INI_INT, OFF(max_iter), 1, 100000, NULL, 0,
@@ -172,6 +175,7 @@ tdv_scene tdv_scene_default(void) {
   sc.mu_area = TDV_DEFAULT_MU_AREA;
   sc.mu_collapse = TDV_DEFAULT_MU_COLLAPSE;
   sc.boundary_target = TDV_BOUNDARY_TARGET_MEAN;
+  sc.area_pull = TDV_AREA_PULL_ABSOLUTE;
   sc.gtol = TDV_DEFAULT_GTOL;
   sc.max_iter = TDV_DEFAULT_MAX_ITER;
   sc.predict = 1;
