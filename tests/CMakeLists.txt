@@ -83,4 +83,13 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
                    -DJOBS=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/regress/o0_o2.cmake)
   set_tests_properties("regress: -O0 and -O2 builds write byte-identical series.csv"
                        PROPERTIES TIMEOUT 1800 LABELS "regress;slow")
+  # A pinned elastic patch whose solve at step 152 once crept along a
+  # direction of negative curvature for 1000 iterations and failed the run
+  # (docs/elastic.md, "Solver"): it must now run its 160 steps.  About a
+  # minute of CPU, so not in the sanitizer build.
+  add_test(NAME "regress: a pinned elastic patch converges where the Hessian stays indefinite"
+           COMMAND $<TARGET_FILE:tdv> run ${CMAKE_CURRENT_SOURCE_DIR}/regress/elastic_pinned_indefinite.ini
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/elastic_pinned_indefinite)
+  set_tests_properties("regress: a pinned elastic patch converges where the Hessian stays indefinite"
+                       PROPERTIES TIMEOUT 900 LABELS "regress;slow")
 endif()

@@ -39,7 +39,14 @@
    bench's lattice).  Where it is indefinite (mostly in the first
    iteration after flips) the model takes over until a step is ten times
    shorter than the smaller of the last step and NEWTON_RETRY (tension
-   units): 20 % fewer factorisations than the model alone on the bench. */
+   units): 20 % fewer factorisations than the model alone on the bench.
+   The model takes over once a solve: found indefinite again, the Newton
+   Hessian is damped until K + dI is positive definite.  Falling back each
+   time made the threshold a tenth of the last step again and again, and a
+   pinned 912-cell solve whose minimum lies along a direction of negative
+   curvature then crept along it in model steps of 5e-6 for 1000
+   iterations (bench/pinned_walls.sh, seed 1, step 152); the damped Newton
+   step follows that direction and converges. */
 #define NEWTON_RETRY 1e-1
 #define LM_FLAT_STEPS 100
 
@@ -750,13 +757,14 @@ tdv_status tdv_elastic_solve(tdv_elastic_ws *ws, const tdv_elastic_problem *p, c
                       F / (double)ws->ncell, it);
     it++;
     st = newton_step(ws, geo, damping * largest_diagonal(ws), err);
-    if (st == TDV_EDEGEN && mode == ASSEMBLE_NEWTON) { /* indefinite: the model */
+    if (st == TDV_EDEGEN && mode == ASSEMBLE_NEWTON && newton_below == INFINITY) {
+      /* indefinite, the first time: the model */
       mode = ASSEMBLE_MODEL;
       newton_below = fmin(step, NEWTON_RETRY) / 10;
       st = assemble(ws, p, r, mode, &F, err);
       continue;
     }
-    if (st == TDV_EDEGEN) { /* a refused step */
+    if (st == TDV_EDEGEN) { /* a refused step, or K + dI still indefinite */
       damping *= 10;
       st = TDV_OK;
       continue;
