@@ -16,6 +16,8 @@ typedef struct tdv_fields {
   tdv_idx nhe; /* = 2 * ne of the mesh */
   double *T;   /* [nhe] total intrinsic tension */
   double *Tp;  /* [nhe] passive tension */
+  double *next; /* [2 nhe] room for the new T and Tp of a step, written
+                   before any is taken (tdv_tension_step); not state */
 } tdv_fields;
 
 /** Allocate for nhe half-edges, all zero.  NULL on failure: TDV_EINVAL

@@ -98,8 +98,9 @@ tdv_status tdv_tension_rhs(const tdv_tension_opts *opt, int homeostatic,
  *  naming the half-edge), TDV_EDEGEN (zero-length edge with a source),
  *  TDV_ERANGE naming face and half-edge when a new value is not finite or
  *  a new T is <= 0 (no clamping).  All-or-nothing: every new value is
- *  computed and checked before any is written, so f is unchanged on
- *  failure.  Deterministic (each face reads only what it writes).  O(nf). */
+ *  computed and checked (into f->next) before any is written to T and Tp,
+ *  so those are unchanged on failure.  Deterministic (each face reads only
+ *  what it writes).  O(nf). */
 tdv_status tdv_tension_step(const tdv_mesh *m, tdv_fields *f,
                             const unsigned char *ring /* [nf] or NULL */,
                             const tdv_tension_opts *opt, tdv_err *err);

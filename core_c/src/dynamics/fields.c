@@ -19,7 +19,8 @@ tdv_fields *tdv_fields_alloc(tdv_idx nhe, tdv_err *err) {
   f->nhe = nhe;
   f->T = tdvi_calloc((size_t)nhe, sizeof *f->T, "fields T", err);
   f->Tp = f->T ? tdvi_calloc((size_t)nhe, sizeof *f->Tp, "fields Tp", err) : NULL;
-  if (!f->Tp) {
+  f->next = f->Tp ? tdvi_calloc(2 * (size_t)nhe, sizeof *f->next, "fields next", err) : NULL;
+  if (!f->next) {
     tdv_fields_free(f);
     return NULL;
   }
@@ -30,6 +31,7 @@ void tdv_fields_free(tdv_fields *f) {
   if (!f) return;
   free(f->T);
   free(f->Tp);
+  free(f->next);
   free(f);
 }
 

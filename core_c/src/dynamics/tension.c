@@ -247,17 +247,23 @@ tdv_status tdv_tension_step(const tdv_mesh *m, tdv_fields *f,
   if (f->nhe != 2 * m->ne)
     return TDV_FAIL(err, TDV_EINVAL, "tension: fields hold %d half-edges, mesh %d",
                     (int)f->nhe, (int)(2 * m->ne));
-  /* Pass 1 checks every face; pass 2 repeats the same arithmetic and writes.
-   * A face reads only its own half-edges, which no other face writes, so the
-   * two passes see the same inputs and f is untouched unless all succeed. */
-  for (tdv_idx face = 0; face < m->nf; face++)
-    if (tdv_mesh_face_live(m, face) && (st = face_new(m, f, ring, opt, face, h, Tn, Tpn, err)) != TDV_OK) return st;
+  /* Every face's new values go to f->next first (T at h, Tp at nhe + h),
+   * then, all checked, into T and Tp: f is untouched unless all succeed.  A
+   * face reads only its own half-edges, which no other face writes. */
   for (tdv_idx face = 0; face < m->nf; face++) {
     if (!tdv_mesh_face_live(m, face)) continue;
-    (void)face_new(m, f, ring, opt, face, h, Tn, Tpn, NULL);
+    if ((st = face_new(m, f, ring, opt, face, h, Tn, Tpn, err)) != TDV_OK) return st;
     for (int i = 0; i < 3; i++) {
-      f->T[h[i]] = Tn[i];
-      f->Tp[h[i]] = Tpn[i];
+      f->next[h[i]] = Tn[i];
+      f->next[f->nhe + h[i]] = Tpn[i];
+    }
+  }
+  for (tdv_idx face = 0; face < m->nf; face++) {
+    tdv_idx hf = m->face_he[face];
+    if (!tdv_mesh_face_live(m, face)) continue;
+    for (int i = 0; i < 3; i++, hf = m->he_next[hf]) {
+      f->T[hf] = f->next[hf];
+      f->Tp[hf] = f->next[f->nhe + hf];
     }
   }
   return TDV_OK;
