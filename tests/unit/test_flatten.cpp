@@ -136,7 +136,7 @@ TEST_CASE("flatten defaults and option checks", "[unit][flatten]") {
   CHECK(o.A0 == A0);
   CHECK(o.mu_collapse == 1.0);
   CHECK(o.relu_frac == 0.25);
-  CHECK(o.gtol == 1e-10);
+  CHECK(o.gtol == 1e-8);
   CHECK(o.solver == TDV_FLATTEN_MULTIGRID);
   CHECK(o.forcing == 1e-2);
   tdv_err err{};

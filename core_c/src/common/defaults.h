@@ -30,14 +30,14 @@
 #define TDV_DEFAULT_ELASTIC_T1_REFRACTORY 20
 
 /* [flatten]: area modulus, gradient tolerance relative to the mean target
-   (why 1e-10: flatten.c), Newton solves before a step fails; relax, 1/tau:
+   (why 1e-8: flatten.c), Newton solves before a step fails; relax, 1/tau:
    intrinsic to geometric tensions, e^-2 per step at dt = 0.005
    (reference §2.3). */
 #define TDV_DEFAULT_MU_AREA 0.01
 /* [flatten] mu_collapse: the anti-collapse modulus, the reference's
    100 mu_A (reference §3.1). */
 #define TDV_DEFAULT_MU_COLLAPSE 1.0
-#define TDV_DEFAULT_GTOL 1e-10
+#define TDV_DEFAULT_GTOL 1e-8
 #define TDV_DEFAULT_MAX_ITER 50
 #define TDV_DEFAULT_RELAX 400.0
 

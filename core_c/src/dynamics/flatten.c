@@ -24,14 +24,19 @@
 #include "flatten_internal.h"
 #include "internal.h"
 
-/* The default gradient tolerance TDV_DEFAULT_GTOL (defaults.h), 1e-10
- * relative to the mean target Lbar.  The
- * gradient's round-off floor is about 1e-15 Lbar (a component sums ~12
- * terms |r| |dr/dx| built from coordinates of relative error 1e-16), so
- * 1e-10 keeps five decades of margin, and it is seven decades below the
- * target change of one feedback step (dt |g| ~ 1e-3 Lbar): the flattening
- * error never shows in the dynamics.  The reference's 1e-4 absolute (CG)
- * leaves errors comparable to a tenth of a step. */
+/* The default gradient tolerance TDV_DEFAULT_GTOL (defaults.h), 1e-8
+ * relative to the mean target Lbar.  The gradient's round-off floor is
+ * about 1e-15 Lbar (a component sums ~12 terms |r| |dr/dx| built from
+ * coordinates of relative error 1e-16), so 1e-8 keeps seven decades of
+ * margin, and it is five decades below the target change of one feedback
+ * step (dt |g| ~ 1e-3 Lbar).  The trade (bench/trade.md) measures what it
+ * costs: against 1e-10 it moves the outputs by ~1e-7 relative (dt
+ * 0.00125), and at the default dt the errors against the finest run agree
+ * to five digits (aspect_ratio 0.0799805 against 0.0799806), while a time
+ * step needs 2.2 Newton solves instead of 3.0 (docs/solver.md).  1e-6,
+ * cheaper still, moves N's error from 1.31 to 1.57: outside.  The
+ * reference's 1e-4 absolute (CG) leaves errors comparable to a tenth of a
+ * step. */
 
 /* Default step tolerance, relative to Lbar + max |x|: an accepted step that
  * moves no coordinate by more than ~50 ulps of the largest coordinate can
