@@ -2,7 +2,7 @@
 # free_patch.sh OUT [TDV] [CAMPAIGN] -- the free-patch study of
 # docs/free_patch.md.  Runs tdv on sheared lattices (s = 0.3, 5 tau, a row
 # every 10 steps), one process at a time, into OUT/<campaign>/<run>/, and
-# prints two markdown tables made from the runs' own series.csv (every
+# prints markdown tables made from the runs' own series.csv (every
 # number is a column tdv wrote, or a mean of rows of one):
 #   sizes     30x20 (seeds 1-6), 60x40 (1-3), 120x80 (1-2), both [passive]
 #             ring modes, the default scene otherwise (about 8 minutes);
@@ -13,7 +13,10 @@
 # steps 450, 460, ..., 490: t = 2.25-2.45 tau, reference_code.md §7) and
 # their value at 5 tau; the fall-back rate ln(aspect peak / aspect at 5) /
 # (t_end - t_peak); the flip-weighted mean of t1_Nx over t > 1.5 tau (the
-# axis of the late T1s: < 0 shortens x); N at 2.5 tau; and the patch
+# axis of the late T1s: < 0 shortens x); the late slope, the least-squares
+# slope of ln aspect_ratio against t over t >= 2.5 tau (the drift once N is
+# spent, without the upward bias of a peak picked from a noisy series: < 0
+# falls back); N at 2.5 tau; and the patch
 # columns at the end.  A run that fails (exit 1) is kept up to its last good
 # row: its end time says where it stopped.
 #   long      30x20, seeds 1-4, 15 tau, both ring modes (about 2 minutes);
@@ -25,6 +28,10 @@
 #   fixes     [flatten] area_pull = absolute (the reference's), mean,
 #             ring_free, ring_mean: 30x20 (seeds 1-6) and 60x40 (1-3), both
 #             ring modes (about 15 minutes).
+#   fixes2    area_pull = ring_free with boundary = exchange (30x20 seeds
+#             1-6, 60x40 1-3, both ring modes), and the dynamic ring's
+#             switches (60x40, seeds 1-3: ring_rate = 0, mu_area = 0)
+#             (about 8 minutes).
 #   outline   30x20 and 60x40, seed 1: the reference and area_pull =
 #             ring_free, static ring, each run stopped every 100 steps and
 #             resumed (byte-identical to a run never stopped, README), its
@@ -33,7 +40,7 @@
 #             and the ring over time, where the late T1s happen) instead of
 #             the tables below (about 2 minutes).
 set -eu
-out=${1:?usage: free_patch.sh OUT [TDV] [sizes|switches|long|exchange|fixes|outline]}
+out=${1:?usage: free_patch.sh OUT [TDV] [sizes|switches|long|exchange|fixes|fixes2|outline]}
 tdv=${2:-build/release/tdv}
 campaign=${3:-sizes}
 common="--set output.pictures=0 --set initial.shear=0.3 --set run.duration=5 --set run.output_every=10"
@@ -59,6 +66,7 @@ run() {
       if (at("step") >= 450 && at("step") <= 490) { ew += e; aw += a; nw++ }
       if (t > 2.4999 && t < 2.5001) N25 = at("N")
       if (t > 1.5) { d = at("t1_total") - last; nf += d; sx += at("t1_Nx") * d }
+      if (t > 2.4999) { la = log(a); ln++; lt += t; ll += la; ltt += t * t; ltl += t * la }
       last = at("t1_total")
       if (NR == 2) P0 = at("perimeter")
       tend = t; e5 = e; a5 = a; P5 = at("perimeter"); I5 = at("isoperimetric"); r5 = at("ring_fraction")
@@ -70,7 +78,8 @@ run() {
       OFS = "\t"
       print group, seed, cells, pe, tpe, ew / nw, e5, pa, tpa, aw / nw, a5,
             log(pa / a5) / (tend - tpa), sx / nf, N25, P0, P5, I5, r5, b5, o5,
-            g5 * 180 / 3.141592653589793, q5, tend, x5 + 0, y5 + 0, z5 + 0
+            g5 * 180 / 3.141592653589793, q5, tend, x5 + 0, y5 + 0, z5 + 0,
+            (ln > 1 ? (ln * ltl - lt * ll) / (ln * ltt - lt * lt) : 0)
     }' "$dir/series.csv" >>"$rows"
 }
 
@@ -158,36 +167,65 @@ case $campaign in
       done
     done
     ;;
+  fixes2)
+    for ring in static dynamic; do
+      x="--set passive.ring=$ring --set flatten.area_pull=ring_free --set passive.boundary=exchange"
+      # shellcheck disable=SC2086 # $x is a list of arguments
+      {
+        for seed in 1 2 3 4 5 6; do run "30x20 $ring area_pull=ring_free exchange" "$seed" 30 20 $x; done
+        for seed in 1 2 3; do run "60x40 $ring area_pull=ring_free exchange" "$seed" 60 40 $x; done
+      }
+    done
+    for seed in 1 2 3; do
+      run "60x40 dynamic ring_rate=0" "$seed" 60 40 --set passive.ring=dynamic --set passive.ring_rate=0
+      run "60x40 dynamic mu_area=0" "$seed" 60 40 --set passive.ring=dynamic --set flatten.mu_area=0
+    done
+    ;;
   *)
     echo "free_patch.sh: unknown campaign $campaign" >&2
     exit 2
     ;;
 esac
 
-echo "| run | seed | cells | end t | elong. peak (t) | elong. 2.25-2.45 | elong. end | aspect peak (t) | aspect 2.25-2.45 | aspect end | fall-back /tau | late T1 axis | N 2.5 | P 0 | P end | iso end | ring end | active at bdry end | obtuse bdry end | corner angle end | q_reset end |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-awk -F'\t' '{ printf "| %s | %d | %d | %.2f | %.3f (%.2f) | %.3f | %.3f | %.3f (%.2f) | %.3f | %.3f | %.3f | %+.3f | %.3f | %.1f | %.1f | %.3f | %.3f | %.3f | %.3f | %.1f | %.3f |\n",
-  $1, $2, $3, $23, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17, $18, $19, $20, $21, $22 }' "$rows"
+# means "COLUMNS" "FORMATS": a row per group of $rows (in the order groups
+# first appear): its run count and, for each listed column of rows.tsv, the
+# mean and the sample standard deviation, both printed with that column's
+# format (the spread without its sign).
+means() {
+  awk -F'\t' -v cols="$1" -v fmts="$2" '
+    BEGIN { nc = split(cols, col, " "); split(fmts, fmt, " ") }
+    { g = $1; if (!(g in n)) order[++ng] = g; n[g]++
+      for (k = 1; k <= nc; k++) { s[g, k] += $(col[k]); s2[g, k] += $(col[k]) * $(col[k]) } }
+    END {
+      for (i = 1; i <= ng; i++) {
+        g = order[i]; line = sprintf("| %s | %d", g, n[g])
+        for (k = 1; k <= nc; k++) {
+          m = s[g, k] / n[g]; v = n[g] > 1 ? (s2[g, k] - n[g] * m * m) / (n[g] - 1) : 0
+          sd = fmt[k]; sub(/\+/, "", sd)
+          line = line sprintf(" | " fmt[k] " +- " sd, m, v > 0 ? sqrt(v) : 0)
+        }
+        print line " |"
+      }
+    }' "$rows"
+}
+
+echo "| run | seed | cells | end t | elong. peak (t) | elong. 2.25-2.45 | elong. end | aspect peak (t) | aspect 2.25-2.45 | aspect end | fall-back /tau | late slope /tau | late T1 axis | N 2.5 | P 0 | P end | iso end | ring end | active at bdry end | obtuse bdry end | corner angle end | q_reset end |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+awk -F'\t' '{ printf "| %s | %d | %d | %.2f | %.3f (%.2f) | %.3f | %.3f | %.3f (%.2f) | %.3f | %.3f | %.3f | %+.3f | %+.3f | %.3f | %.1f | %.1f | %.3f | %.3f | %.3f | %.3f | %.1f | %.3f |\n",
+  $1, $2, $3, $23, $4, $5, $6, $7, $8, $9, $10, $11, $12, $27, $13, $14, $15, $16, $17, $18, $19, $20, $21, $22 }' "$rows"
 echo
 echo "Means over the seeds of each group (the spread is the sample standard deviation):"
 echo
-echo "| group | runs | elong. peak | elong. 2.25-2.45 | elong. end | aspect peak | aspect 2.25-2.45 | aspect end | fall-back /tau | late T1 axis |"
-echo "|---|---|---|---|---|---|---|---|---|---|"
-awk -F'\t' '
-  { g = $1; if (!(g in n)) order[++ng] = g; n[g]++
-    split("4 6 7 8 10 11 12 13", col, " ")
-    for (k = 1; k <= 8; k++) { s[g, k] += $(col[k]); s2[g, k] += $(col[k]) * $(col[k]) } }
-  END {
-    for (i = 1; i <= ng; i++) {
-      g = order[i]; line = sprintf("| %s | %d", g, n[g])
-      for (k = 1; k <= 8; k++) {
-        m = s[g, k] / n[g]; v = n[g] > 1 ? (s2[g, k] - n[g] * m * m) / (n[g] - 1) : 0
-        line = line sprintf(k == 8 ? " | %+.3f +- %.3f" : " | %.3f +- %.3f", m, v > 0 ? sqrt(v) : 0)
-      }
-      print line " |"
-    }
-  }' "$rows"
-if [ "$campaign" = exchange ]; then
+echo "| group | runs | elong. peak | elong. 2.25-2.45 | elong. end | aspect peak | aspect 2.25-2.45 | aspect end | fall-back /tau | late slope /tau | late T1 axis |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
+means "4 6 7 8 10 11 12 27 13" "%.3f %.3f %.3f %.3f %.3f %.3f %.3f %+.3f %+.3f"
+echo
+echo "The outline at the end, means over the seeds of each group:"
+echo
+echo "| group | runs | P end | iso end | obtuse bdry end | corner angle end |"
+echo "|---|---|---|---|---|---|"
+means "16 17 20 21" "%.1f %.3f %.3f %.1f"
+if [ "$campaign" = exchange ] || [ "$campaign" = fixes2 ]; then
   echo
   echo "Exchanges since t = 0, at the end of each run:"
   echo

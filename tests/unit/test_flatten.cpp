@@ -282,46 +282,79 @@ TEST_CASE("targets scaled by 1.01 without area terms give the scaled lattice",
 
 TEST_CASE("single equilateral triangle against the area pull: closed form",
           "[unit][flatten]") {
-  // Targets L = 1.2 on all three edges, area pulled toward A0.  By symmetry
-  // the equilateral triangle of side s is a critical point: each vertex's
-  // gradient (edge part r (u1 + u2), area part along the outward bisector)
-  // points along the bisector, so it vanishes where the energy of the
-  // scaled family vanishes in s.  With A(s) = A0 s^2 and the relu inactive
-  // (A >= A0/4):
-  //   E(s) = 3/2 (s - L)^2 + mu/2 (A0 s^2 - A0)^2,
-  //   dE/ds = 3 (s - L) + 2 mu A0^2 s (s^2 - 1) = 0,
-  // solved below by Newton's method on the scalar equation.
-  const double L = 1.2, mu = 0.01;
-  double s = L;
-  for (int k = 0; k < 50; k++) {
-    double F = 3 * (s - L) + 2 * mu * A0 * A0 * s * (s * s - 1);
-    double dF = 3 + 2 * mu * A0 * A0 * (3 * s * s - 1);
-    s -= F / dF;
-  }
-  for (tdv_flatten_solver sv : solvers) {
-  INFO("solver " << solver_name(sv));
-  tdvt::tri_list t;
-  t.xy = {0, 0, 1.1, 0.05, 0.45, 0.9};  // a rough start
-  t.tri = {0, 1, 2};
-  tdvt::mesh_ptr m = tdvt::build(t);
-  REQUIRE(m);
-  ws_ptr ws = make_ws(m.get());
-  tdv_geom geo = tdvt::exact_geom();
-  tdv_flatten_opts o = tdv_flatten_opts_default();
-  o.gtol = 1e-13;  // closed-form precision (see the scaled-lattice case)
-  o.solver = sv;
-  std::vector<double> lbar(3, L);
-  tdv_flatten_report rep{};
-  REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &geo, &o, ws.get(), &rep,
-                            nullptr) == TDV_OK);
-  CHECK(s < L);  // the pull toward A0 < A(L) shrinks the triangle
-  for (tdv_idx e = 0; e < 3; e++)
-    CHECK(tdv_mesh_edge_length(m.get(), e) == Approx(s).epsilon(1e-12));
-  CHECK(rep.rms_edge == Approx(L - s).epsilon(1e-9));
-  double E_closed = 1.5 * (s - L) * (s - L) + 0.5 * mu * std::pow(A0 * s * s - A0, 2);
-  CHECK(rep.energy == Approx(E_closed).epsilon(1e-9));
-  }
+  // Targets L on all three edges, the area pulled toward t (A0 by default,
+  // or a per-face target).  By symmetry the equilateral triangle of side s
+  // is a critical point: each vertex's gradient (edge part r (u1 + u2),
+  // area part along the outward bisector) points along the bisector, so it
+  // vanishes where the energy of the scaled family vanishes in s.  With
+  // A(s) = A0 s^2 and the relu inactive (A >= A0/4):
+  //   E(s) = 3/2 (s - L)^2 + mu/2 (A0 s^2 - t)^2,
+  //   dE/ds = 3 (s - L) + 2 mu A0 s (A0 s^2 - t) = 0,
+  // solved below by Newton's method on the scalar equation.  Both solvers,
+  // so the Hessian and the Jacobian carry the target.
+  struct pull {
+    double L, mu, t;
+    bool per_face;  // the target through opts.area_target, not opts.A0
+  } cases[] = {{1.2, 0.01, A0, false}, {1.0, 0.5, 2.0 * A0, true}};
+  for (const pull &c : cases)
+    for (tdv_flatten_solver sv : solvers) {
+      INFO("solver " << solver_name(sv) << ", target " << c.t << (c.per_face ? " per face" : ""));
+      double s = c.L;
+      for (int k = 0; k < 50; k++) {
+        double F = 3 * (s - c.L) + 2 * c.mu * A0 * s * (A0 * s * s - c.t);
+        double dF = 3 + 2 * c.mu * A0 * (3 * A0 * s * s - c.t);
+        s -= F / dF;
+      }
+      tdvt::tri_list t;
+      t.xy = {0, 0, 1.1, 0.05, 0.45, 0.9};  // a rough start
+      t.tri = {0, 1, 2};
+      tdvt::mesh_ptr m = tdvt::build(t);
+      REQUIRE(m);
+      ws_ptr ws = make_ws(m.get());
+      tdv_geom geo = tdvt::exact_geom();
+      tdv_flatten_opts o = tdv_flatten_opts_default();
+      o.gtol = 1e-13;  // closed-form precision (see the scaled-lattice case)
+      o.solver = sv;
+      o.mu_A = c.mu;
+      const double target[1] = {c.t};
+      if (c.per_face) o.area_target = target;
+      std::vector<double> lbar(3, c.L);
+      tdv_flatten_report rep{};
+      REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &geo, &o, ws.get(), &rep, nullptr) ==
+              TDV_OK);
+      // a target below A(L) = A0 L^2 shrinks the triangle, one above grows it
+      CHECK((s < c.L) == (c.t < A0 * c.L * c.L));
+      for (tdv_idx e = 0; e < 3; e++)
+        CHECK(tdv_mesh_edge_length(m.get(), e) == Approx(s).epsilon(1e-12));
+      CHECK(rep.rms_edge == Approx(std::fabs(c.L - s)).epsilon(1e-9));
+      double E_closed = 1.5 * (s - c.L) * (s - c.L) + 0.5 * c.mu * std::pow(A0 * s * s - c.t, 2);
+      CHECK(rep.energy == Approx(E_closed).epsilon(1e-9));
+    }
 }
+
+namespace {
+// The gradient of E at the positions of m against central finite
+// differences of E (step 1e-6: truncation ~1e-12, round-off ~1e-10).
+void check_gradient(tdv_mesh *m, const std::vector<double> &lbar, const tdv_flatten_opts &o,
+                    tdv_flatten_ws *ws) {
+  std::vector<double> g(2 * m->nv);
+  double E;
+  REQUIRE(tdv_flatten_energy(m, lbar.data(), &o, ws, &E, g.data(), nullptr) == TDV_OK);
+  const double h = 1e-6;
+  for (tdv_idx v = 0; v < m->nv; v++)
+    for (int c = 0; c < 2; c++) {
+      double *p = c == 0 ? &m->x[v] : &m->y[v];
+      const double p0 = *p;
+      double Ep, Em;
+      *p = p0 + h;
+      REQUIRE(tdv_flatten_energy(m, lbar.data(), &o, ws, &Ep, nullptr, nullptr) == TDV_OK);
+      *p = p0 - h;
+      REQUIRE(tdv_flatten_energy(m, lbar.data(), &o, ws, &Em, nullptr, nullptr) == TDV_OK);
+      *p = p0;
+      CHECK(g[2 * v + c] == Approx((Ep - Em) / (2 * h)).margin(1e-7));
+    }
+}
+} // namespace
 
 TEST_CASE("energy gradient matches central finite differences", "[unit][flatten]") {
   // Spacing 0.5 puts the lattice areas at A0/4, the relu threshold; the
@@ -332,27 +365,10 @@ TEST_CASE("energy gradient matches central finite differences", "[unit][flatten]
   tdv_flatten_opts o = tdv_flatten_opts_default();
   std::vector<double> lbar(m->ne);
   for (tdv_idx e = 0; e < m->ne; e++) lbar[e] = 0.6 + 0.1 * wobble(e + 300);
-  std::vector<double> g(2 * m->nv);
-  double E;
-  REQUIRE(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &E, g.data(),
-                             nullptr) == TDV_OK);
-  const double h = 1e-6;
-  for (tdv_idx v = 0; v < m->nv; v++)
-    for (int c = 0; c < 2; c++) {
-      double *p = c == 0 ? &m->x[v] : &m->y[v];
-      const double p0 = *p;
-      double Ep, Em;
-      *p = p0 + h;
-      REQUIRE(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &Ep, nullptr,
-                                 nullptr) == TDV_OK);
-      *p = p0 - h;
-      REQUIRE(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &Em, nullptr,
-                                 nullptr) == TDV_OK);
-      *p = p0;
-      CHECK(g[2 * v + c] == Approx((Ep - Em) / (2 * h)).margin(1e-7));
-    }
+  check_gradient(m.get(), lbar, o, ws.get());
 }
 
+namespace {
 // The signed area of face f, from its corners (counter-clockwise from
 // face_he), computed here independently of the library.
 double face_area_of(const tdv_mesh *m, tdv_idx f) {
@@ -361,6 +377,7 @@ double face_area_of(const tdv_mesh *m, tdv_idx f) {
   return 0.5 * ((m->x[b] - m->x[a]) * (m->y[c] - m->y[a]) -
                 (m->x[c] - m->x[a]) * (m->y[b] - m->y[a]));
 }
+} // namespace
 
 TEST_CASE("area targets of each area_pull mode", "[unit][flatten]") {
   tdvt::mesh_ptr m = noisy_lattice(7, 6, 1.0, 0.15);
@@ -447,25 +464,7 @@ TEST_CASE("per-face area targets: the energy's closed form, its gradient, A0 eve
     for (tdv_idx e = 0; e < m->ne; e++) lbar[e] = 1.0 + 0.1 * wobble(e + 300);
     o.mu_A = 0.5;  // a pull strong enough to matter against the edges
     o.area_target = target.data();
-    std::vector<double> g(2 * m->nv);
-    double E;
-    REQUIRE(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &E, g.data(), nullptr) ==
-            TDV_OK);
-    const double h = 1e-6;
-    for (tdv_idx v = 0; v < m->nv; v++)
-      for (int c = 0; c < 2; c++) {
-        double *p = c == 0 ? &m->x[v] : &m->y[v];
-        const double p0 = *p;
-        double Ep, Em;
-        *p = p0 + h;
-        REQUIRE(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &Ep, nullptr, nullptr) ==
-                TDV_OK);
-        *p = p0 - h;
-        REQUIRE(tdv_flatten_energy(m.get(), lbar.data(), &o, ws.get(), &Em, nullptr, nullptr) ==
-                TDV_OK);
-        *p = p0;
-        CHECK(g[2 * v + c] == Approx((Ep - Em) / (2 * h)).margin(1e-7));
-      }
+    check_gradient(m.get(), lbar, o, ws.get());
   }
   SECTION("A0 in every face is bit for bit the default NULL") {
     std::vector<double> lbar(m->ne, 1.1), g0(2 * m->nv), g1(2 * m->nv), a0(m->nf, A0);
@@ -477,46 +476,6 @@ TEST_CASE("per-face area targets: the energy's closed form, its gradient, A0 eve
             TDV_OK);
     CHECK(E0 == E1);
     CHECK(g0 == g1);
-  }
-}
-
-TEST_CASE("single equilateral triangle against a per-face area target: closed form",
-          "[unit][flatten]") {
-  // As the A0 case above with the face's target t in place of A0: for the
-  // equilateral triangle of side s, A = A0 s^2 and
-  //   E(s) = 3/2 (s - L)^2 + mu/2 (A0 s^2 - t)^2,
-  //   dE/ds = 3 (s - L) + 2 mu A0 s (A0 s^2 - t) = 0.
-  // A target above the area at L makes the pull grow the triangle.  Both
-  // solvers, so the Hessian and the Jacobian carry the target too.
-  const double L = 1.0, mu = 0.5, t = 2.0 * A0;
-  double s = L;
-  for (int k = 0; k < 50; k++) {
-    double F = 3 * (s - L) + 2 * mu * A0 * s * (A0 * s * s - t);
-    double dF = 3 + 2 * mu * A0 * (3 * A0 * s * s - t);
-    s -= F / dF;
-  }
-  for (tdv_flatten_solver sv : solvers) {
-    INFO("solver " << solver_name(sv));
-    tdvt::tri_list tl;
-    tl.xy = {0, 0, 1.1, 0.05, 0.45, 0.9};
-    tl.tri = {0, 1, 2};
-    tdvt::mesh_ptr m = tdvt::build(tl);
-    REQUIRE(m);
-    ws_ptr ws = make_ws(m.get());
-    tdv_geom geo = tdvt::exact_geom();
-    tdv_flatten_opts o = tdv_flatten_opts_default();
-    o.gtol = 1e-13;
-    o.solver = sv;
-    o.mu_A = mu;
-    const double target[1] = {t};
-    o.area_target = target;
-    std::vector<double> lbar(3, L);
-    tdv_flatten_report rep{};
-    REQUIRE(tdv_flatten_solve(m.get(), lbar.data(), &geo, &o, ws.get(), &rep, nullptr) == TDV_OK);
-    CHECK(s > L);
-    for (tdv_idx e = 0; e < 3; e++)
-      CHECK(tdv_mesh_edge_length(m.get(), e) == Approx(s).epsilon(1e-12));
-    CHECK(face_area_of(m.get(), 0) == Approx(A0 * s * s).epsilon(1e-12));
   }
 }
 
