@@ -32,6 +32,10 @@
 #             1-6, 60x40 1-3, both ring modes), and the dynamic ring's
 #             switches (60x40, seeds 1-3: ring_rate = 0, mu_area = 0)
 #             (about 8 minutes).
+#   fixes3    the static ring with more seeds: the reference, boundary =
+#             exchange, and area_pull = ring_free with boundary = exchange
+#             on 30x20 (seeds 1-12), the first and the last on 60x40 (1-6)
+#             (about 20 minutes).
 #   outline   30x20 and 60x40, seed 1: the reference and area_pull =
 #             ring_free, static ring, each run stopped every 100 steps and
 #             resumed (byte-identical to a run never stopped, README), its
@@ -40,7 +44,7 @@
 #             and the ring over time, where the late T1s happen) instead of
 #             the tables below (about 2 minutes).
 set -eu
-out=${1:?usage: free_patch.sh OUT [TDV] [sizes|switches|long|exchange|fixes|fixes2|outline]}
+out=${1:?usage: free_patch.sh OUT [TDV] [sizes|switches|long|exchange|fixes|fixes2|fixes3|outline]}
 tdv=${2:-build/release/tdv}
 campaign=${3:-sizes}
 common="--set output.pictures=0 --set initial.shear=0.3 --set run.duration=5 --set run.output_every=10"
@@ -107,6 +111,20 @@ snapshots() {
 }
 
 case $campaign in
+  fixes3)
+    x="--set passive.boundary=exchange"
+    # shellcheck disable=SC2086 # $x is a list of arguments
+    for seed in 1 2 3 4 5 6 7 8 9 10 11 12; do
+      run "30x20 static reference" "$seed" 30 20
+      run "30x20 static exchange" "$seed" 30 20 $x
+      run "30x20 static area_pull=ring_free exchange" "$seed" 30 20 --set flatten.area_pull=ring_free $x
+    done
+    # shellcheck disable=SC2086 # $x is a list of arguments
+    for seed in 1 2 3 4 5 6; do
+      run "60x40 static reference" "$seed" 60 40
+      run "60x40 static area_pull=ring_free exchange" "$seed" 60 40 --set flatten.area_pull=ring_free $x
+    done
+    ;;
   outline)
     snapshots "30x20 reference" 30 20
     snapshots "30x20 area_pull=ring_free" 30 20 --set flatten.area_pull=ring_free
@@ -225,7 +243,7 @@ echo
 echo "| group | runs | P end | iso end | obtuse bdry end | corner angle end |"
 echo "|---|---|---|---|---|---|"
 means "16 17 20 21" "%.1f %.3f %.3f %.1f"
-if [ "$campaign" = exchange ] || [ "$campaign" = fixes2 ]; then
+if [ "$campaign" = exchange ] || [ "$campaign" = fixes2 ] || [ "$campaign" = fixes3 ]; then
   echo
   echo "Exchanges since t = 0, at the end of each run:"
   echo
