@@ -36,6 +36,8 @@
 #             exchange, and area_pull = ring_free with boundary = exchange
 #             on 30x20 (seeds 1-12), the first and the last on 60x40 (1-6)
 #             (about 20 minutes).
+#   fixes4    area_pull = ring_mean, static ring, on the seeds of fixes3
+#             (about 8 minutes).
 #   outline   30x20 and 60x40, seed 1: the reference and area_pull =
 #             ring_free, static ring, each run stopped every 100 steps and
 #             resumed (byte-identical to a run never stopped, README), its
@@ -44,7 +46,7 @@
 #             and the ring over time, where the late T1s happen) instead of
 #             the tables below (about 2 minutes).
 set -eu
-out=${1:?usage: free_patch.sh OUT [TDV] [sizes|switches|long|exchange|fixes|fixes2|fixes3|outline]}
+out=${1:?usage: free_patch.sh OUT [TDV] [sizes|switches|long|exchange|fixes|fixes2|fixes3|fixes4|outline]}
 tdv=${2:-build/release/tdv}
 campaign=${3:-sizes}
 common="--set output.pictures=0 --set initial.shear=0.3 --set run.duration=5 --set run.output_every=10"
@@ -123,6 +125,14 @@ case $campaign in
     for seed in 1 2 3 4 5 6; do
       run "60x40 static reference" "$seed" 60 40
       run "60x40 static area_pull=ring_free exchange" "$seed" 60 40 --set flatten.area_pull=ring_free $x
+    done
+    ;;
+  fixes4)
+    for seed in 1 2 3 4 5 6 7 8 9 10 11 12; do
+      run "30x20 static area_pull=ring_mean" "$seed" 30 20 --set flatten.area_pull=ring_mean
+    done
+    for seed in 1 2 3 4 5 6; do
+      run "60x40 static area_pull=ring_mean" "$seed" 60 40 --set flatten.area_pull=ring_mean
     done
     ;;
   outline)
