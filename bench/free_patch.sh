@@ -12,13 +12,13 @@
 # value) and its time, their means over the reference's window (rows at
 # steps 450, 460, ..., 490: t = 2.25-2.45 tau, reference_code.md §7) and
 # their value at 5 tau; the fall-back rate ln(aspect peak / aspect at 5) /
-# (t_end - t_peak); the flip-weighted mean of t1_Nx over t > 1.5 tau (the
-# axis of the late T1s: < 0 shortens x); the late slope, the least-squares
-# slope of ln aspect_ratio against t over t >= 2.5 tau (the drift once N is
-# spent, without the upward bias of a peak picked from a noisy series: < 0
-# falls back); N at 2.5 tau; and the patch
-# columns at the end.  A run that fails (exit 1) is kept up to its last good
-# row: its end time says where it stopped.
+# (t_end - t_peak) (0 when the peak is the last row); the flip-weighted
+# mean of t1_Nx over t > 1.5 tau (the axis of the late T1s: < 0 shortens
+# x); the late slope, the least-squares slope of ln aspect_ratio against t
+# over t >= 2.5 tau (the drift once N is spent, without the upward bias of
+# a peak picked from a noisy series: < 0 falls back); N at 2.5 tau; and the
+# patch columns at the end.  A run that fails (exit 1) is kept up to its
+# last good row: its end time says where it stopped.
 #   long      30x20, seeds 1-4, 15 tau, both ring modes (about 2 minutes);
 #   exchange  [passive] boundary = exchange: the sizes runs (30x20 seeds
 #             1-6, 60x40 1-3, 120x80 1-2) and the long runs (30x20 seeds
@@ -45,6 +45,8 @@
 #             bench/free_patch_outline.py's tables of each run (the outline
 #             and the ring over time, where the late T1s happen) instead of
 #             the tables below (about 2 minutes).
+# TABLES_ONLY=1 in the environment skips the runs and tabulates those
+# already in OUT/<campaign> (not for outline).
 set -eu
 out=${1:?usage: free_patch.sh OUT [TDV] [sizes|switches|long|exchange|fixes|fixes2|fixes3|fixes4|outline]}
 tdv=${2:-build/release/tdv}
@@ -60,8 +62,9 @@ run() {
   shift 4
   dir=$out/$campaign/$(echo "$group" | tr ' =' '_-')_seed$seed
   # shellcheck disable=SC2086 # $common is a list of arguments
-  "$tdv" run cases/default.ini --out "$dir" $common --set initial.nx="$nx" \
-    --set initial.ny="$ny" --set run.seed="$seed" "$@" 2>/dev/null || [ $? -eq 1 ]
+  [ -n "${TABLES_ONLY:-}" ] ||
+    "$tdv" run cases/default.ini --out "$dir" $common --set initial.nx="$nx" \
+      --set initial.ny="$ny" --set run.seed="$seed" "$@" 2>/dev/null || [ $? -eq 1 ]
   awk -F, -v group="$group" -v seed="$seed" '
     NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
     function at(k) { return $(c[k]) }
@@ -83,7 +86,7 @@ run() {
     END {
       OFS = "\t"
       print group, seed, cells, pe, tpe, ew / nw, e5, pa, tpa, aw / nw, a5,
-            log(pa / a5) / (tend - tpa), sx / nf, N25, P0, P5, I5, r5, b5, o5,
+            (tend > tpa ? log(pa / a5) / (tend - tpa) : 0), sx / nf, N25, P0, P5, I5, r5, b5, o5,
             g5 * 180 / 3.141592653589793, q5, tend, x5 + 0, y5 + 0, z5 + 0,
             (ln > 1 ? (ln * ltl - lt * ll) / (ln * ltt - lt * lt) : 0)
     }' "$dir/series.csv" >>"$rows"
