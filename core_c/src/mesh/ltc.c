@@ -63,14 +63,26 @@ static void edge_differences(const double *p[3], double d[3][2]) {
     for (int i = 0; i < 2; i++) d[k][i] = pre * p[(k + 1) % 3][i] - pre * p[k][i];
 }
 
+/* The power of two 2^k that brings big into [1, 2) (k = 0 for big = 0:
+ * ilogb(0) is no exponent), and s = 2^k when that is a normal double, else
+ * 0.  A product by a normal power of two rounds once, as ldexp does, also
+ * where the product is subnormal, so x s is ldexp(x, k) bit for bit and
+ * costs a multiplication instead of a call. */
+static double unit_scale(double big, int *k) {
+  *k = big == 0.0 ? 0 : -ilogb(big);
+  return *k >= DBL_MIN_EXP - 1 && *k <= DBL_MAX_EXP - 1 ? ldexp(1.0, *k) : 0.0;
+}
+
+static double scaled(double x, int k, double s) { return s != 0.0 ? x * s : ldexp(x, k); }
+
 /* v multiplied by the one power of two that brings its largest component
- * into [1, 2): exact, and no square or product of such vectors overflows
- * or (for the largest component) underflows.  A zero v stays 0 (ilogb(0)
- * is no exponent). */
+ * big into [1, 2): exact, and no square or product of such vectors
+ * overflows or (for the largest component) underflows.  A zero v stays 0. */
 static void scale_to_unit(const double v[2], double big, double out[2]) {
-  const int k = big == 0.0 ? 0 : -ilogb(big);
-  out[0] = ldexp(v[0], k);
-  out[1] = ldexp(v[1], k);
+  int k;
+  const double s = unit_scale(big, &k);
+  out[0] = scaled(v[0], k, s);
+  out[1] = scaled(v[1], k, s);
 }
 
 /* The edges d[3] scaled by one common power of two (the largest component
@@ -80,8 +92,12 @@ static void scale_to_unit(const double v[2], double big, double out[2]) {
  * needle's limits q = 1, psi = 0 are reached in double long before). */
 static void scaled_edges(double d[3][2], double e[3][2]) {
   double big = 0.0;
+  int p;
+  double s;
   for (int k = 0; k < 3; k++) big = fmax(big, fmax(fabs(d[k][0]), fabs(d[k][1])));
-  for (int k = 0; k < 3; k++) scale_to_unit(d[k], big, e[k]);
+  s = unit_scale(big, &p);
+  for (int k = 0; k < 3; k++)
+    for (int i = 0; i < 2; i++) e[k][i] = scaled(d[k][i], p, s);
 }
 
 /* The edges at corner k, u = d[k] leaving it and v = -d[k-1] leaving it
